@@ -4,8 +4,6 @@ Start-up time is a feature: only typer is imported here at module level; each co
 imports what it needs when it runs.
 """
 
-from __future__ import annotations
-
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -44,7 +42,7 @@ OutputOpt = Annotated[
 ]
 
 
-def _report(design: Design, parts: tuple[str, ...], as_json: bool, output: Path | None) -> None:
+def _report(design: "Design", parts: tuple[str, ...], as_json: bool, output: Path | None) -> None:
     from evcalc.cli_io import emit, emit_report
 
     if as_json:
@@ -66,7 +64,7 @@ def _design(
     catalogue: list[Path] | None = None,
     motor: str | None = None,
     voltage: str | None = None,
-) -> Design:
+) -> "Design":
     """Load a spec, apply the command's overrides and run the pipeline's ``steps``."""
     from evcalc.errors import InputError
     from evcalc.pipeline import run
@@ -475,6 +473,7 @@ def main() -> None:
     # evcalc uses no pydantic plugins; looking for them scans every installed package's
     # metadata on each start (tens of milliseconds of a few-hundred-millisecond budget)
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
+    _skip_plugin_discovery()
     # shell completion costs start-up time on every run, so it is switched on only when a
     # shell asks for completions or the user installs them (README, "Set up")
     import sys
@@ -482,4 +481,54 @@ def main() -> None:
     wants = ("--install-completion", "--show-completion")
     if "_EVCALC_COMPLETE" in os.environ or any(arg in wants for arg in sys.argv[1:2]):
         app._add_completion = True
-    app()
+        app()
+    else:
+        _only(sys.argv[1] if len(sys.argv) > 1 else "")()
+
+
+def _only(name: str) -> typer.Typer:
+    """The app with only the command ``name`` when it is one (typer builds a click command for
+    every registered one on each start: a few milliseconds of the start-up budget); else the
+    whole app (help, an unknown command, an option before the command)."""
+    import copy
+
+    for command in app.registered_commands:
+        callback = command.callback
+        if callback is not None and (command.name or callback.__name__) == name:
+            only = copy.copy(app)
+            only.registered_commands, only.registered_groups = [command], []
+            return only
+    for group in app.registered_groups:
+        if group.name == name:
+            only = copy.copy(app)
+            only.registered_commands, only.registered_groups = [], [group]
+            return only
+    return app
+
+
+def _skip_plugin_discovery() -> None:
+    """With every pydantic plugin disabled, stand in for pydantic's plugin loader, which
+    imports ``importlib.metadata`` (and with it email, zipfile and csv: 15 ms of start-up) only
+    to find no plugin. Any other name asked of it loads the real module."""
+    import sys
+    import types
+
+    name = "pydantic.plugin._loader"
+    if name in sys.modules or os.environ.get("PYDANTIC_DISABLE_PLUGINS") != "__all__":
+        return
+
+    def get_plugins() -> tuple[()]:
+        return ()
+
+    def real(attribute: str) -> Any:
+        import importlib
+
+        if attribute.startswith("__"):  # the import system's probes (__path__, ...)
+            raise AttributeError(attribute)
+        del sys.modules[name]
+        return getattr(importlib.import_module(name), attribute)
+
+    stand_in = types.ModuleType(name, "evcalc's stand-in: pydantic plugins are disabled")
+    stand_in.get_plugins = get_plugins  # type: ignore[attr-defined]
+    stand_in.__getattr__ = real  # type: ignore[method-assign]
+    sys.modules[name] = stand_in

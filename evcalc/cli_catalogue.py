@@ -4,8 +4,6 @@ Thin typer commands, as in :mod:`evcalc.cli`: only typer (and the standard libra
 level; each command imports the catalogue loader and the report when it runs.
 """
 
-from __future__ import annotations
-
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -44,7 +42,7 @@ IdArg = Annotated[str, typer.Argument(help="The catalogue id.", metavar="ID", sh
 _Render = Callable[["Printer"], None]
 
 
-def _load(files: Sequence[Path] | None) -> Catalogue:
+def _load(files: Sequence[Path] | None) -> "Catalogue":
     from evcalc.catalogue.loader import load_catalogue
 
     return load_catalogue(files or ())

@@ -1,8 +1,6 @@
 """``evcalc sweep``: a trade study over the design space, streamed to CSV, JSON lines or
 Parquet. Only typer is imported here at module level (start-up time)."""
 
-from __future__ import annotations
-
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -148,7 +146,7 @@ def _plan(
     seed: int | None,
     fix_sized: bool,
     catalogue: list[Path],
-) -> tuple[Plan, Path]:
+) -> tuple["Plan", Path]:
     from evcalc.errors import UsageError
     from evcalc.sweep.model import (
         load_sweep,
@@ -246,7 +244,7 @@ def _sweep(
 
 
 def _finish(
-    plan: Plan,
+    plan: "Plan",
     outcome: Any,
     path: Path,
     front: Any,
@@ -288,7 +286,7 @@ def _finish(
     return 0 if outcome.feasible else 1
 
 
-def _input_types(plan: Plan) -> dict[str, str]:
+def _input_types(plan: "Plan") -> dict[str, str]:
     """The type of each varied key's column: numbers where every value is one (SI after the
     spec's validation), else text."""
     import re

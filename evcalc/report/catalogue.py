@@ -331,7 +331,8 @@ def render_motor(
 
 
 def _render_envelope(m: MotorEntry, console: Printer) -> None:
-    speeds = np.unique(np.append(np.linspace(0.0, m.max_speed, ENVELOPE_SPEEDS), m.base_speed))
+    grid = np.linspace(0.0, m.max_speed, ENVELOPE_SPEEDS).tolist()
+    speeds = np.array(sorted({*grid, m.base_speed}))  # not np.unique: it imports numpy.ma
     peak = m.peak_torque_at(speeds)
     cont = m.continuous_torque_at(speeds)
     eff = m.efficiency_at(speeds, cont)

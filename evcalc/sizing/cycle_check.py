@@ -440,7 +440,7 @@ def driven_speed(
     grid = np.linspace(0.0, 1.05 * float(np.max(cycle.speed)) + 1.0, 1024)
     wheel = drivetrain.wheel_force(motor.peak_torque_at(grid / r * ratio), ratio, eta, r, count)
     t, target, grade = cycle.time, cycle.speed, cycle.grade
-    limits = {float(g): traction(float(g)) for g in np.unique(grade)}
+    limits = {float(g): traction(float(g)) for g in set(grade.tolist())}
     speed = np.empty_like(target)
     speed[0] = target[0]
     for i in range(1, len(t)):

@@ -439,9 +439,9 @@ def _on_the_cycle(
             continue
         ratios = np.asarray(c.ratios or (c.ratio,), dtype=float)
         if ratios.size > _CYCLE_RATIOS:
-            ratios = ratios[
-                np.unique(np.linspace(0, ratios.size - 1, _CYCLE_RATIOS).round()).astype(int)
-            ]
+            # evenly spread picks; not np.unique, which imports numpy.ma (8 ms of start-up)
+            picks = dict.fromkeys(np.linspace(0, ratios.size - 1, _CYCLE_RATIOS).round())
+            ratios = ratios[np.array(list(picks), dtype=int)]
         pairs += [(index, float(r)) for r in ratios]
     if not pairs:
         return candidates

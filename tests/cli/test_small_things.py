@@ -141,3 +141,36 @@ def test_every_command_says_what_it_does_with_an_example(command: list[str]) -> 
     assert code == 0
     example = [line for line in out.splitlines() if "Example: evcalc" in line]
     assert example and command[0] in example[0]
+
+
+@pytest.mark.parametrize("name", ["size", "sweep", "motors", "cells", "check"])
+def test_a_command_is_run_from_an_app_holding_only_it(name: str) -> None:
+    from evcalc.cli import _only
+
+    only = _only(name)
+    names = [
+        c.name or (c.callback.__name__ if c.callback else "") for c in only.registered_commands
+    ]
+    assert names + [g.name for g in only.registered_groups] == [name]
+    # the whole app is untouched, for help and unknown commands
+    assert len(app.registered_commands) + len(app.registered_groups) == 12
+    assert _only("--help") is app and _only("nonsense") is app
+
+
+def test_the_stand_in_plugin_loader_finds_no_plugin_and_defers_the_rest() -> None:
+    import subprocess
+    import sys
+
+    probe = (
+        "import os, sys; os.environ['PYDANTIC_DISABLE_PLUGINS'] = '__all__';"
+        "from evcalc.cli import _skip_plugin_discovery; _skip_plugin_discovery();"
+        "from evcalc.spec import load_spec;"
+        f"spec = load_spec({str(ROOT / 'specs' / 'city-car.toml')!r});"
+        "print('importlib.metadata' in sys.modules, spec.vehicle.curb_mass);"
+        "import pydantic.plugin._loader as l;"
+        "print(list(l.get_plugins()), l.PYDANTIC_ENTRY_POINT_GROUP)"
+    )
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+    first, second = done.stdout.splitlines()
+    assert first.split()[0] == "False" and float(first.split()[1]) == pytest.approx(1609)
+    assert second == "[] pydantic"  # any other name loads pydantic's own module
