@@ -447,7 +447,8 @@ def _cell_current(ctx: _Context, _: float | None) -> _Outcome:
         limits = c.result.traces.cell_current_limit[0]
         drawn = np.flatnonzero(np.isfinite(current) & (current > 0))
         if drawn.size:
-            i = int(drawn[np.argmin(limits[drawn] / current[drawn])])
+            # the step nearest its limit; never divided by a current that may be subnormal
+            i = int(drawn[np.argmax(current[drawn] / limits[drawn])])
             kind = "continuous" if limits[i] == p.cell.max_discharge_current else "pulse"
             found.append(
                 (
@@ -456,7 +457,7 @@ def _cell_current(ctx: _Context, _: float | None) -> _Outcome:
                     f"on {c.cycle.name} {_when(float(end[i]))}, {kind} limit",
                 )
             )
-    value, limit, where = min(found, key=lambda f: f[1] / f[0] if f[0] > 0 else math.inf)
+    value, limit, where = max(found, key=lambda f: f[0] / f[1] if f[1] > 0 else math.inf)
     owns = ctx.violations("cell_current") + ctx.pack_verdicts("peak current needs")
     return _Judged(
         value,

@@ -4,14 +4,16 @@ specs/, the [rules] table's validation, and rules that cannot be judged."""
 from __future__ import annotations
 
 import re
+import warnings
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from evcalc.errors import InputError
 from evcalc.pipeline import SIZE_STEPS, Design, run
 from evcalc.rule_set import RULE_IDS, RULES, rule
-from evcalc.sizing.rules import RuleResult
+from evcalc.sizing.rules import RuleResult, evaluate_rules
 from evcalc.spec import load_spec
 from evcalc.toml_lines import spec_key_lines
 from tests.conftest import ROOT, SPECS
@@ -436,3 +438,27 @@ def test_partial_commands_judge_only_the_steps_they_ran() -> None:
     assert design.rules is not None
     steps = {r.step for r in design.rules.results}
     assert steps <= {"stability", "design"}
+
+
+def test_a_tiny_cell_current_on_the_cycle_warns_of_nothing_and_changes_nothing() -> None:
+    # a step drawing a subnormal current (float noise of a trace that barely moves): dividing
+    # the limit by it overflowed, a numpy RuntimeWarning that the fuzz tests turn into an error
+    spec = ROOT / "specs" / "city-car.toml"
+    design = design_of(spec)
+    before = result(design, "pack.cell-current")
+    assert design.cycle is not None and design.cycle.result.traces is not None
+    current = design.cycle.result.traces.low_cell_current[0]
+    idle = np.flatnonzero(~(current > 0))
+    assert idle.size  # the city car brakes and stands on its cycle
+    current[idle[0]] = 5e-324
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        after = evaluate_rules(design, spec_key_lines(spec))
+    found = next(r for r in after.results if r.id == "pack.cell-current")
+    # the step that draws almost nothing is not the worst one
+    assert (found.value, found.limit, found.message) == (
+        before.value,
+        before.limit,
+        before.message,
+    )
+    assert found.value is not None and found.value > 1.0
