@@ -235,71 +235,82 @@ def _braking(ctx: _Context, _: float | None) -> _Outcome:
 # -- the motor's performance -------------------------------------------------------------------
 
 
-def _top_speed(ctx: _Context, _: float | None) -> _Outcome:
-    from evcalc.sizing.motor_select import shortfalls
+def _motor_figure(
+    pick: Callable[[Performance], tuple[float | None, float | None]],
+    alone: Callable[[Performance], Performance],
+    unit: str,
+    sense: Sense,
+    text: Callable[[float, float], str],
+    missing: str = "",
+) -> _Evaluator:
+    """A rule on one figure of the chosen motor's performance.
 
-    perf = ctx.d.performance
-    if perf is None:
-        return ctx.blocked("motor")
-    top = perf.top_speed if perf.sustained_top_speed is None else perf.sustained_top_speed
-    owns = tuple(shortfalls(perf._replace(grade_speed=None, accel_time=None)))
-    return _Judged(
-        top / KMH,
-        perf.top_speed_needed / KMH,
-        "km/h",
-        "at least",
-        f"the motor sustains {_fmt(top / KMH)} km/h on the flat; "
-        f"{_fmt(perf.top_speed_needed / KMH)} km/h required",
-        owns=owns,
-        failure=owns[0] if owns else None,
-        slack=1e-3,
-    )
+    ``pick`` gives the figure and its requirement in ``unit`` (either None: the spec asks
+    nothing, skipped for ``missing``); ``alone`` sets the other figures so that they meet
+    theirs, leaving the rule the shortfall of its own figure; ``text`` words the two figures.
+    """
 
+    def judge(ctx: _Context, _: float | None) -> _Outcome:
+        from evcalc.sizing.motor_select import shortfalls
 
-def _grade_speed(ctx: _Context, _: float | None) -> _Outcome:
-    from evcalc.sizing.motor_select import shortfalls
+        perf = ctx.d.performance
+        if perf is None:
+            return ctx.blocked("motor")
+        value, needed = pick(perf)
+        if value is None or needed is None:
+            return _Skip(missing)
+        owns = tuple(shortfalls(alone(perf)))
+        return _Judged(
+            value,
+            needed,
+            unit,
+            sense,
+            text(value, needed),
+            owns=owns,
+            failure=owns[0] if owns else None,
+            slack=1e-3,  # shortfalls' 0.1 % for the integration grids
+        )
 
-    perf = ctx.d.performance
-    if perf is None:
-        return ctx.blocked("motor")
-    if perf.grade_speed is None or perf.grade_speed_needed is None:
-        return _Skip("no requirements.grade in the spec")
-    only = perf._replace(top_speed=math.inf, sustained_top_speed=math.inf, accel_time=None)
-    owns = tuple(shortfalls(only))
-    return _Judged(
-        perf.grade_speed / KMH,
-        perf.grade_speed_needed / KMH,
-        "km/h",
-        "at least",
-        f"the motor sustains the grade at {_fmt(perf.grade_speed / KMH)} km/h; "
-        f"{_fmt(perf.grade_speed_needed / KMH)} km/h required",
-        owns=owns,
-        failure=owns[0] if owns else None,
-        slack=1e-3,
-    )
+    return judge
 
 
-def _accel_time(ctx: _Context, _: float | None) -> _Outcome:
-    from evcalc.sizing.motor_select import shortfalls
+def _kmh(speed: float | None) -> float | None:
+    return None if speed is None else speed / KMH
 
-    perf = ctx.d.performance
-    if perf is None:
-        return ctx.blocked("motor")
-    if perf.accel_time is None or perf.accel_time_needed is None:
-        return _Skip("no 0-to-v requirement (requirements.acceleration = { to, time })")
-    only = perf._replace(top_speed=math.inf, sustained_top_speed=math.inf, grade_speed=None)
-    owns = tuple(shortfalls(only))
-    return _Judged(
-        perf.accel_time,
-        perf.accel_time_needed,
-        "s",
-        "at most",
-        f"the motor reaches the target speed in {_fmt(perf.accel_time, 3)} s; "
-        f"{_fmt(perf.accel_time_needed, 3)} s allowed",
-        owns=owns,
-        failure=owns[0] if owns else None,
-        slack=1e-3,
-    )
+
+_top_speed = _motor_figure(
+    # a sustained requirement: judged on the continuous envelope when known
+    lambda p: (
+        _kmh(p.top_speed if p.sustained_top_speed is None else p.sustained_top_speed),
+        _kmh(p.top_speed_needed),
+    ),
+    lambda p: p._replace(grade_speed=None, accel_time=None),
+    "km/h",
+    "at least",
+    lambda top, need: (
+        f"the motor sustains {_fmt(top)} km/h on the flat; {_fmt(need)} km/h required"
+    ),
+)
+_grade_speed = _motor_figure(
+    lambda p: (_kmh(p.grade_speed), _kmh(p.grade_speed_needed)),
+    lambda p: p._replace(top_speed=math.inf, sustained_top_speed=math.inf, accel_time=None),
+    "km/h",
+    "at least",
+    lambda speed, need: (
+        f"the motor sustains the grade at {_fmt(speed)} km/h; {_fmt(need)} km/h required"
+    ),
+    missing="no requirements.grade in the spec",
+)
+_accel_time = _motor_figure(
+    lambda p: (p.accel_time, p.accel_time_needed),
+    lambda p: p._replace(top_speed=math.inf, sustained_top_speed=math.inf, grade_speed=None),
+    "s",
+    "at most",
+    lambda time, allowed: (
+        f"the motor reaches the target speed in {_fmt(time, 3)} s; {_fmt(allowed, 3)} s allowed"
+    ),
+    missing="no 0-to-v requirement (requirements.acceleration = { to, time })",
+)
 
 
 # -- the motor on the cycle --------------------------------------------------------------------
