@@ -11,6 +11,7 @@ it (``peak_torque``: below ``rated_torque``). The methods of :class:`MotorEntry`
 from __future__ import annotations
 
 import difflib
+import functools
 from typing import Annotated, Any, Literal, get_args
 
 import numpy as np
@@ -628,12 +629,18 @@ class CellEntry(_Model):
             curve of the chemistry (:func:`evcalc.physics.ocv.ocv_shape`; NMC for one without
             a curve) mapped linearly onto [voltage_min, voltage_max]. [V]
         """
-        if self.ocv is not None:
-            return np.array(self.ocv.soc, dtype=np.float64), np.array(
-                self.ocv.voltage, dtype=np.float64
-            )
-        soc, shape = ocv_physics.ocv_shape(self.chemistry)
-        return soc, self.voltage_min + shape * (self.voltage_max - self.voltage_min)
+        return ocv_curve_of(*self.ocv_key())
+
+    def ocv_key(self) -> OcvKey:
+        """What the cell's OCV curve depends on (cells that share it share the curve)."""
+        table = self.ocv
+        return (
+            self.chemistry,
+            self.voltage_min,
+            self.voltage_max,
+            () if table is None else table.soc,
+            () if table is None else table.voltage,
+        )
 
     def usable_energy(self, cutoff_voltage: float) -> float:
         """Energy one cell gives at open-circuit voltage from full down to a cut-off.
@@ -651,9 +658,40 @@ class CellEntry(_Model):
             full (:func:`evcalc.physics.ocv.charge_energy`); zero for a cut-off at or above
             ``voltage_max``. [J]
         """
-        soc, voltage = self.ocv_curve()
-        floor = ocv_physics.usable_soc_floor(self.voltage_min, cutoff_voltage, soc, voltage)
-        return float(ocv_physics.charge_energy(floor, 1.0, soc, voltage, self.capacity))
+        return self.capacity * _energy_per_charge(self.ocv_key(), cutoff_voltage)
+
+
+OcvKey = tuple[str, float, float, tuple[float, ...], tuple[float, ...]]
+"""Chemistry, voltage_min, voltage_max and the ``ocv`` table's SOC and voltage points."""
+
+
+@functools.lru_cache(maxsize=1024)
+def ocv_curve_of(
+    chemistry: str,
+    voltage_min: float,
+    voltage_max: float,
+    soc_table: tuple[float, ...],
+    voltage_table: tuple[float, ...],
+) -> tuple[FloatArray, FloatArray]:
+    """:meth:`CellEntry.ocv_curve`, computed once per curve (cells of one chemistry and
+    voltage range share it; a size run asks for each several times); read-only arrays."""
+    if soc_table:
+        soc, voltage = np.array(soc_table, dtype=np.float64), np.array(voltage_table)
+    else:
+        soc, shape = ocv_physics.ocv_shape(chemistry)
+        voltage = voltage_min + shape * (voltage_max - voltage_min)
+    soc.setflags(write=False)
+    voltage.setflags(write=False)
+    return soc, voltage
+
+
+@functools.lru_cache(maxsize=4096)
+def _energy_per_charge(key: OcvKey, cutoff_voltage: float) -> float:
+    """:meth:`CellEntry.usable_energy` per coulomb of capacity, computed once per curve and
+    cut-off. [J/C]"""
+    soc, voltage = ocv_curve_of(*key)
+    floor = ocv_physics.usable_soc_floor(key[1], cutoff_voltage, soc, voltage)
+    return float(ocv_physics.charge_energy(floor, 1.0, soc, voltage, 1.0))
 
 
 def _estimable(model: type[BaseModel]) -> list[str]:

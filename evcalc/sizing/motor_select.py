@@ -95,12 +95,9 @@ class MotorChoice(NamedTuple):
     cycle: CycleDemand | None = None
 
 
-def _power_window(
-    torque_at: Callable[[Array], Array], max_speed: float, power: float
-) -> tuple[float, float] | None:
-    """The motor speeds [w_lo, w_hi] where the envelope power reaches ``power``. [rad/s]"""
-    w = np.linspace(0.0, max_speed, _SPEED_GRID)
-    p = torque_at(w) * w
+def _power_window(w: Array, p: Array, power: float) -> tuple[float, float] | None:
+    """The motor speeds [w_lo, w_hi] where the envelope power ``p`` (sampled at the speeds
+    ``w``) reaches ``power``. [rad/s]"""
     ok = p >= power
     if not ok.any():
         return None
@@ -113,29 +110,24 @@ def _power_window(
 
 
 def _interval_for_point(
-    p: OperatingPoint,
-    torque_at: Callable[[Array], Array],
-    max_speed: float,
-    share: float,
+    p: OperatingPoint, envelope: tuple[Array, Array, Array], share: float
 ) -> tuple[float, float] | str:
-    """Ratios at which one motor's envelope covers ``share`` of a point's wheel demand."""
+    """Ratios at which one motor's envelope covers ``share`` of a point's wheel demand.
+
+    ``envelope`` is the envelope sampled once per motor: speeds, torques and powers."""
+    w, torque, shaft_power = envelope
     if p.wheel_speed <= 0.0:
         need = p.wheel_torque * share
         if need <= 0.0:
             return (0.0, math.inf)
-        t0 = float(torque_at(np.zeros(1))[0])
+        t0 = float(torque[0])  # the grid starts at standstill
         if t0 <= 0.0:
             return "gives no torque at standstill"
         return (need / t0, math.inf)
     power = p.wheel_power * share
-    window = _power_window(torque_at, max_speed, power)
+    window = _power_window(w, shaft_power, power)
     if window is None:
-        best = float(
-            np.max(
-                torque_at(np.linspace(0, max_speed, _SPEED_GRID))
-                * np.linspace(0, max_speed, _SPEED_GRID)
-            )
-        )
+        best = float(np.max(shaft_power))
         return f"gives at most {best / 1000:.3g} kW but needs {power / 1000:.3g} kW"
     lo, hi = window
     return (lo / p.wheel_speed, hi / p.wheel_speed)
@@ -162,18 +154,19 @@ def ratio_interval(
     # a real motor is judged on its own envelope by the time it takes (see ``judge``).
     acc = spec.requirements.acceleration
     timed = acc is not None and acc.to is not None
-    checks: list[tuple[str, OperatingPoint, Callable[[Array], Array], str]] = [
-        (name, p, motor.peak_torque_at, "peak")
+    checks: list[tuple[str, OperatingPoint, str]] = [
+        (name, p, "peak")
         for name, p in demand.usable.items()
         if not (timed and name == "acceleration")
     ]
-    checks += [
-        (name, p, motor.continuous_torque_at, "continuous")
-        for name, p in demand.usable.items()
-        if name in SUSTAINED
-    ]
-    for name, p, torque_at, kind in checks:
-        window = _interval_for_point(p, torque_at, motor.max_speed, share)
+    checks += [(name, p, "continuous") for name, p in demand.usable.items() if name in SUSTAINED]
+    w = np.linspace(0.0, motor.max_speed, _SPEED_GRID)
+    envelopes: dict[str, tuple[Array, Array, Array]] = {}
+    for name, p, kind in checks:
+        if kind not in envelopes:  # each envelope sampled once for all the points
+            torque = (motor.peak_torque_at if kind == "peak" else motor.continuous_torque_at)(w)
+            envelopes[kind] = (w, torque, torque * w)
+        window = _interval_for_point(p, envelopes[kind], share)
         if isinstance(window, str):
             return f"{kind} envelope {window} for {POINT_WORDS[name]}"
         limits.append((window[0], window[1], f"{POINT_WORDS[name]} ({kind})"))

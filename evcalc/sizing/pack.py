@@ -22,12 +22,13 @@ peak that the design does not ask for.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
 import numpy as np
 
-from evcalc.catalogue.models import CellEntry, MotorEntry
+from evcalc.catalogue.models import CellEntry, MotorEntry, OcvKey, ocv_curve_of
 from evcalc.physics import battery as bp
 from evcalc.physics import drivetrain
 from evcalc.physics._array import Array
@@ -206,8 +207,15 @@ def soc_window(
 ) -> tuple[float, float]:
     """The state of charge at the voltage limit (the floor, on the open-circuit curve) and
     where the usable energy runs out (``usable_fraction`` of the energy above the floor). [-]"""
-    soc_grid, volts = cell.ocv_curve()
     per_cell = voltage_limit(cell, series, window) / series
+    return _soc_window(cell.ocv_key(), per_cell, usable_fraction)
+
+
+@functools.lru_cache(maxsize=4096)
+def _soc_window(key: OcvKey, per_cell: float, usable_fraction: float) -> tuple[float, float]:
+    """:func:`soc_window` once per curve, cut-off and usable fraction (a size run asks for
+    the same ones for many cells)."""
+    soc_grid, volts = ocv_curve_of(*key)
     floor = float(np.interp(per_cell, volts, soc_grid))
     return floor, soc_for_energy_fraction(usable_fraction, floor, soc_grid, volts)
 

@@ -65,3 +65,33 @@ def test_the_readme_catalogue_example_loads(tmp_path: Path) -> None:
     # P = T w at the base speed: 30 N m x 320 rpm = 1005 W, close to the 1 kW rating
     assert motor.rated_torque * motor.base_speed == pytest.approx(motor.rated_power, rel=0.02)
     assert cell.energy / WATT_HOUR == pytest.approx(18.0)
+
+
+def test_the_ocv_curves_and_energies_kept_per_curve_equal_fresh_ones() -> None:
+    """Cells sharing a chemistry and voltage range share one curve; the energies kept per
+    curve and cut-off are those integrated afresh, and a kept curve cannot be changed."""
+    import numpy as np
+
+    from evcalc.catalogue.models import ocv_curve_of
+    from evcalc.physics import ocv
+
+    cells = loader.load_catalogue().cells
+    checked = 0
+    for cell in cells.values():
+        if cell.ocv is not None:
+            continue
+        soc, shape = ocv.ocv_shape(cell.chemistry)
+        volts = cell.voltage_min + shape * (cell.voltage_max - cell.voltage_min)
+        kept_soc, kept_volts = cell.ocv_curve()
+        assert np.allclose(kept_soc, soc) and np.allclose(kept_volts, volts, rtol=1e-12)
+        assert not kept_volts.flags.writeable
+        for cutoff in (cell.voltage_min, 0.5 * (cell.voltage_min + cell.voltage_max)):
+            floor = ocv.usable_soc_floor(cell.voltage_min, cutoff, soc, volts)
+            fresh = float(ocv.charge_energy(floor, 1.0, soc, volts, cell.capacity))
+            assert cell.usable_energy(cutoff) == pytest.approx(fresh, rel=1e-12)
+        checked += 1
+    assert checked > 30
+    # the same chemistry over another voltage range is another curve
+    nmc = ocv_curve_of("NMC", 2.5, 4.2, (), ())[1]
+    assert ocv_curve_of("NMC", 3.0, 4.2, (), ())[1][0] == pytest.approx(3.0) != nmc[0]
+    assert cells["samsung-inr18650-25r"].usable_energy(4.2) == pytest.approx(0.0, abs=1e-9)
