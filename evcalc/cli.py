@@ -186,18 +186,11 @@ def _cycle(
     as_json: bool,
     output: Path | None,
 ) -> None:
-    from evcalc.cli_io import emit
-    from evcalc.errors import UsageError
+    from evcalc.cli_io import emit, plot_format, save_plot
     from evcalc.pipeline import SIZE_STEPS, run
     from evcalc.spec import load_spec
 
-    if plot is not None:
-        try:
-            import matplotlib  # noqa: F401
-        except ImportError:
-            raise UsageError(
-                "--plot needs matplotlib: pip install 'evcalc[plot]' (or pip install matplotlib)"
-            ) from None
+    kind = None if plot is None else plot_format(plot)  # before the sizing it would waste
     spec = load_spec(spec_path)
     design = run(spec, str(spec_path), SIZE_STEPS, catalogue or [], cycle=cycle_name)
     check = design.cycle
@@ -207,8 +200,8 @@ def _cycle(
         motor = design.motor.motor if design.motor is not None else None
         if trace is not None:
             emit(trace_csv(check, motor), trace)
-        if plot is not None and motor is not None:
-            plot_cycle(check, motor, plot)
+        if plot is not None and kind is not None and motor is not None:
+            save_plot(plot_cycle(check, motor), plot, kind)
     _report(design, ("cycle",), as_json, output)
 
 

@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 from evcalc.errors import EvcalcError, UsageError
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
     from evcalc.report.sheet import Printer
 
 
@@ -87,3 +89,58 @@ def emit_report(render: Callable[[Printer], None], output: Path | None, width: i
         show(page.text)
     else:
         emit(plain(page.text), output)
+
+
+def plot_format(path: Path, option: str = "--plot") -> str:
+    """The format matplotlib is to write ``path`` in: its suffix, PNG without one.
+
+    Checked before any work, so that a plot that cannot be drawn does not cost a sizing or a
+    sweep first: matplotlib installed, the format one it writes, the name not a folder's, and
+    its folder there and writable; else a usage error naming ``option``.
+    """
+    try:
+        from matplotlib.backend_bases import FigureCanvasBase
+    except ImportError:
+        raise UsageError(
+            f"{option} needs matplotlib: pip install 'evcalc[plot]' (or pip install matplotlib)"
+        ) from None
+    given = f'{option}: given "{path}"'
+    kinds = FigureCanvasBase.get_supported_filetypes()
+    kind = path.suffix.lstrip(".").lower() or "png"
+    if kind not in kinds:
+        raise UsageError(
+            f"{given}; expected a file ending in .{', .'.join(sorted(kinds))} "
+            "(or no suffix, for PNG)"
+        )
+    if path.is_dir():
+        raise UsageError(f"{given}, a folder; expected a file name")
+    folder = path.parent
+    if not folder.exists():
+        raise UsageError(
+            f'{given}: cannot write it, no folder "{folder}"; expected a file in an existing folder'
+        )
+    if not folder.is_dir():
+        raise UsageError(
+            f'{given}: cannot write it, "{folder}" is a file; expected a file in an existing folder'
+        )
+    if not os.access(folder, os.W_OK | os.X_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise UsageError(
+            f"{given}: cannot write it, permission denied; expected a file evcalc may write"
+        )
+    return kind
+
+
+def save_plot(figure: Figure, path: Path, kind: str, option: str = "--plot") -> None:
+    """Write a matplotlib figure to ``path`` (exactly that name) in format ``kind``, then
+    close it; a file that still cannot be written (a full disk) is a usage error naming
+    ``option``."""
+    import matplotlib.pyplot as plt
+
+    try:
+        figure.savefig(path, format=kind)
+    except OSError as exc:
+        raise UsageError(
+            f'{option}: given "{path}": cannot write it: {exc.strerror or exc}'
+        ) from None
+    finally:
+        plt.close(figure)

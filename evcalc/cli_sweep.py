@@ -201,19 +201,14 @@ def _sweep(
     catalogue: list[Path],
     as_json: bool,
 ) -> int:
+    from evcalc.cli_io import plot_format
     from evcalc.errors import UsageError
     from evcalc.sweep.engine import run_sweep
     from evcalc.sweep.evaluate import FIGURES
     from evcalc.sweep.output import open_writer
     from evcalc.sweep.pareto import Front, parse_objectives
 
-    if plot is not None:
-        try:
-            import matplotlib  # noqa: F401
-        except ImportError:
-            raise UsageError(
-                "--plot needs matplotlib: pip install 'evcalc[plot]' (or pip install matplotlib)"
-            ) from None
+    kind = None if plot is None else plot_format(plot)  # before the plan sizes the base spec
     plan, default_output = _plan(files, vary, settings, sample, seed, fix_sized, catalogue)
     path = output or default_output
     numeric = [k for k, kind in _input_types(plan).items() if kind in ("float", "int")]
@@ -240,7 +235,7 @@ def _sweep(
     finally:
         stop()
         writer.close()
-    return _finish(plan, outcome, path, front, objectives, axes, plot, as_json)
+    return _finish(plan, outcome, path, front, objectives, axes, plot, kind, as_json)
 
 
 def _finish(
@@ -251,8 +246,10 @@ def _finish(
     objectives: list[Any],
     axes: list[Any],
     plot: Path | None,
+    kind: str | None,
     as_json: bool,
 ) -> int:
+    from evcalc.cli_io import save_plot
     from evcalc.report.sweep import front_json, front_table, plot_front, summary
 
     if outcome.interrupted:
@@ -263,8 +260,8 @@ def _finish(
             err=True,
         )
         return INTERRUPTED
-    if plot is not None:
-        plot_front(front, axes, plot, plan.name)
+    if plot is not None and kind is not None:
+        save_plot(plot_front(front, axes, plan.name), plot, kind)
     if as_json:
         import json
 

@@ -6,16 +6,17 @@ Energies are J inside evcalc and Wh (or kWh) here, at the edge.
 from __future__ import annotations
 
 import math
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from evcalc.catalogue.models import MotorEntry
-from evcalc.errors import UsageError
 from evcalc.report.sheet import Printer, Sheet, esc, fmt
 from evcalc.sizing.cycle_check import CycleCheck, dc_traces
 from evcalc.units import KMH, RPM, WATT_HOUR
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 _ENERGY_KEYS = (
     ("tractive_positive", "tractive_positive_wh"),
@@ -220,29 +221,22 @@ def trace_csv(check: CycleCheck, motor: MotorEntry | None = None) -> str:
     return "\n".join(rows) + "\n"
 
 
-def plot_cycle(check: CycleCheck, motor: MotorEntry, path: Path) -> None:
+def plot_cycle(check: CycleCheck, motor: MotorEntry) -> Figure:
     """Draw the run: speed (requested and, where the design falls short, really driven), the
     torque-speed plane with the motor's envelopes and the cycle's points, battery power and
     current, state of charge and terminal voltage, and the motor's current and voltage where
-    it has a DC model (matplotlib)."""
+    it has a DC model (a matplotlib figure, for :func:`evcalc.cli_io.save_plot`)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.backend_bases import FigureCanvasBase
 
-    kinds = FigureCanvasBase.get_supported_filetypes()
-    kind = path.suffix.lstrip(".").lower() or "png"
-    if kind not in kinds:
-        raise UsageError(
-            f'--plot: given "{path}"; expected a file ending in .{", .".join(sorted(kinds))}'
-        )
     tr = check.result.traces
     assert tr is not None
     t = tr.time[0]
     dc = dc_traces(motor, tr.motor_speed[0], tr.motor_torque[0])
     rows = 3 if dc is not None else 2
-    fig, grid = plt.subplots(rows, 2, figsize=(13, 4.25 * rows), constrained_layout=True)
+    fig, grid = plt.subplots(rows, 2, figsize=(13, 4.25 * rows), dpi=110, constrained_layout=True)
     axes = grid
     title = f"{check.cycle.name}: {motor.name}"
     if check.capped_at is not None:
@@ -346,10 +340,4 @@ def plot_cycle(check: CycleCheck, motor: MotorEntry, path: Path) -> None:
         ax.set_ylabel("motor voltage [V]")
         ax.set_title("Motor voltage, V = R i + k w")
         ax.grid(alpha=0.3)
-
-    try:
-        fig.savefig(path, dpi=110, format=kind)
-    except OSError as exc:
-        raise UsageError(f"--plot: {path}: cannot write: {exc.strerror or exc}") from None
-    finally:
-        plt.close(fig)
+    return fig

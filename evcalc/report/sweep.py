@@ -4,11 +4,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from evcalc.report.sheet import fmt
 from evcalc.sweep.engine import Outcome
 from evcalc.sweep.pareto import Front, Objective
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 _SHOWN = 40  # front rows in the table; the file holds them all
 
@@ -74,8 +77,9 @@ def front_json(front: Front) -> list[dict[str, Any]]:
     return front.sorted_rows()
 
 
-def plot_front(front: Front, axes: Sequence[Objective], path: Path, title: str) -> None:
-    """The feasible cloud of two figures and the Pareto front over them (matplotlib)."""
+def plot_front(front: Front, axes: Sequence[Objective], title: str) -> Figure:
+    """The feasible cloud of two figures and the Pareto front over them (a matplotlib figure,
+    for :func:`evcalc.cli_io.save_plot`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -112,5 +116,4 @@ def plot_front(front: Front, axes: Sequence[Objective], path: Path, title: str) 
     if len(cloud) or rows:
         ax.legend(loc="best")
     fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    return fig
