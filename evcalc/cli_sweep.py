@@ -158,7 +158,13 @@ def _plan(
     from evcalc.validation import read_toml
 
     if not 1 <= len(files) <= 2:
-        raise UsageError("give a sweep file, or a spec and optionally a sweep file")
+        shown = files if len(files) <= 4 else files[:3]
+        names = ", ".join(f'"{f}"' for f in shown)
+        more = f" and {len(files) - len(shown)} more" if len(files) > len(shown) else ""
+        raise UsageError(
+            f"given {len(files)} files ({names}{more}); expected a sweep file, or a spec and "
+            "optionally a sweep file (SWEEP.toml | SPEC [SWEEP.toml])"
+        )
     first = read_toml(files[0])
     is_spec = "vehicle" in first
     if len(files) == 2 and not is_spec:

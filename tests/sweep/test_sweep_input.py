@@ -221,3 +221,25 @@ def test_bad_options_name_the_key(
     assert code == 2, out + err
     assert message in err
     assert "Traceback" not in err
+
+
+def test_more_files_than_a_sweep_takes_are_named(tmp_path: Path) -> None:
+    spec, sweep = (
+        str(ROOT / "specs" / "city-car.toml"),
+        str(ROOT / "sweeps" / "city-car-cells.toml"),
+    )
+    extra = str(tmp_path / "extra.toml")
+    code, out, err = invoke("sweep", spec, sweep, extra, "--workers", "1")
+    assert code == 2, out + err
+    assert err == (
+        f'evcalc: error: given 3 files ("{spec}", "{sweep}", "{extra}"); expected a sweep '
+        "file, or a spec and optionally a sweep file (SWEEP.toml | SPEC [SWEEP.toml])\n"
+    )
+
+
+def test_many_files_are_counted_and_the_first_named(tmp_path: Path) -> None:
+    names = [str(tmp_path / f"s{i}.toml") for i in range(9)]
+    code, _, err = invoke("sweep", *names, "--workers", "1")
+    assert code == 2
+    shown = ", ".join(f'"{n}"' for n in names[:3])
+    assert err.startswith(f"evcalc: error: given 9 files ({shown} and 6 more); expected a sweep")
