@@ -241,7 +241,7 @@ def _check(
     specs: list[Path], output_format: str, catalogue: list[Path], output: Path | None
 ) -> int:
     from evcalc.check import check_specs, exit_code
-    from evcalc.cli_io import emit, emit_report
+    from evcalc.cli_io import echo_error, emit, emit_report
     from evcalc.errors import UsageError
     from evcalc.report import rules as report
 
@@ -250,10 +250,9 @@ def _check(
             f'--format: given "{output_format}"; expected one of {", ".join(report.FORMATS)}'
         )
     outcomes = check_specs(specs, catalogue)
-    if output_format != "text" or output is not None:
-        for o in outcomes:
-            if o.error is not None:
-                typer.echo(f"evcalc: error: {o.error}", err=True)
+    for o in outcomes:  # on stderr as in every command; the report lists them too
+        if o.error is not None:
+            echo_error(o.error)
     if output_format == "text":
         emit_report(lambda console: report.render_check(outcomes, console), output, width=120)
     else:

@@ -26,10 +26,17 @@ def reported_errors() -> Iterator[None]:
     try:
         yield
     except EvcalcError as exc:
-        # what the user gave is quoted in the message: an escape sequence stays text
-        text = "\n".join(printable(line) for line in str(exc).split("\n"))
-        typer.echo(f"evcalc: error: {text}", err=True)
+        echo_error(exc)
         raise typer.Exit(exc.exit_code) from None
+
+
+def echo_error(exc: EvcalcError) -> None:
+    """``evcalc: error: ...`` on stderr."""
+    import typer
+
+    # what the user gave is quoted in the message: an escape sequence stays text
+    text = "\n".join(printable(line) for line in str(exc).split("\n"))
+    typer.echo(f"evcalc: error: {text}", err=True)
 
 
 def printable(text: str) -> str:

@@ -239,3 +239,25 @@ def test_an_unknown_rule_id_is_bad_input_at_its_line(tmp_path: Path) -> None:
     line = spec_key_lines(spec).get("rules.motor.peak-torqe")
     assert out.startswith(f"::error file={spec},line={line},title=evcalc%3A bad input::")
     assert 'did you mean "peak-torque"?' in out
+
+
+@pytest.mark.parametrize("output_format", ["text", "json"])
+def test_a_bad_spec_goes_to_stderr_in_every_format(
+    specs: dict[str, Path], output_format: str
+) -> None:
+    # text on stdout gave the error in the report only, unlike every other command
+    unknown = specs["unknown"]
+    code, out, err = run("check", SPEC_ARGS[0], str(unknown), "--format", output_format)
+    assert code == 2
+    assert err.startswith(f"evcalc: error: {unknown}: vehicle.curb_mas: unknown key")
+    assert err.count("evcalc: error:") == 1
+    assert str(unknown) in out  # the report still lists it with the others
+
+
+def test_a_bad_spec_name_is_shown_escaped_on_stderr(tmp_path: Path) -> None:
+    missing = tmp_path / "no\x1b[31mred.toml"  # a terminal escape in what the user gave
+    for output_format in ("text", "junit"):
+        code, _, err = run("check", str(missing), "--format", output_format)
+        assert code == 2
+        assert err.startswith(f"evcalc: error: {tmp_path}/no\\x1b[31mred.toml: ")
+        assert "\x1b" not in err
