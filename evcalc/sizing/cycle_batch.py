@@ -701,8 +701,8 @@ def _current(twice_power: Array, four_rp: Array, open_circuit: Array, resistance
     gives. [A]
 
     ``twice_power`` is 2 P and ``four_rp`` 4 R P, shared by the caller's three calls. Where
-    4 R P > V_oc^2 the square root is NaN and ``fmin`` takes the matched-load current.
+    4 R P > V_oc^2 the root is taken as 0, and 2 P / V_oc then exceeds V_oc / (2 R): the
+    minimum is the matched-load current (no ``errstate`` needed, a few microseconds a call).
     """
-    with np.errstate(invalid="ignore"):
-        root = np.sqrt(open_circuit * open_circuit - four_rp)
-    return np.fmin(twice_power / (open_circuit + root), open_circuit / (2.0 * resistance))
+    root = np.sqrt(np.maximum(open_circuit * open_circuit - four_rp, 0.0))
+    return np.minimum(twice_power / (open_circuit + root), open_circuit / (2.0 * resistance))
