@@ -10,8 +10,9 @@ and an element of an array (``motors[1]``, tables of an array ``[[motor]]`` as `
 Quoted keys count as one part each, and paths are joined with dots, so
 ``"mass.gross" = 1`` and ``mass.gross = 1`` give the same path.
 
-It reads documents that ``tomllib`` accepts; on anything else it records what it can and
-skips the rest of the line, never raising.
+It reads documents that ``tomllib`` accepts, after a byte-order mark (which evcalc reads as
+the editor meant it); on anything else it records what it can and skips the rest of the line,
+never raising.
 """
 
 from __future__ import annotations
@@ -56,7 +57,9 @@ def spec_key_lines(path: str | Path) -> KeyLines:
 
 def key_lines(text: str) -> KeyLines:
     """Every key path of a TOML document with the line it is first written on."""
-    scanner = _Scanner(text)
+    # a byte-order mark before line 1 ("UTF-8 with BOM") is not part of its key: evcalc reads
+    # the spec without it (evcalc.validation.read_toml)
+    scanner = _Scanner(text.removeprefix("\ufeff"))
     scanner.document()
     return KeyLines(scanner.found)
 

@@ -125,3 +125,25 @@ def test_every_key_of_the_real_specs_is_found(spec: Path) -> None:
 
 def test_an_unreadable_file_has_no_lines() -> None:
     assert spec_key_lines("/no/such/file.toml").get("name") is None
+
+
+@pytest.mark.parametrize(
+    ("text", "key"), [('name = "x"\n[vehicle]\n', "name"), ("[vehicle]\nlayout = 1\n", "vehicle")]
+)
+def test_a_byte_order_mark_is_not_part_of_the_first_key(text: str, key: str) -> None:
+    # an editor that saves "UTF-8 with BOM" writes \ufeff before line 1; tomllib never sees it
+    # (evcalc reads specs as utf-8-sig), so the key on line 1 is the same key
+    plain, marked = key_lines(text), key_lines("\ufeff" + text)
+    assert marked.get(key) == 1
+    assert marked.lines == plain.lines
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=[s.stem for s in SPECS])
+def test_a_spec_saved_with_a_byte_order_mark_has_the_same_lines(spec: Path, tmp_path: Path) -> None:
+    text = spec.read_text(encoding="utf-8")
+    first_key = "\n".join(line for line in text.splitlines() if not line.startswith("#"))
+    for body in (text, first_key):  # line 1 a comment, as written; line 1 a key
+        plain, marked = tmp_path / "plain.toml", tmp_path / "marked.toml"
+        plain.write_text(body, encoding="utf-8")
+        marked.write_bytes(b"\xef\xbb\xbf" + body.encode("utf-8"))
+        assert spec_key_lines(marked).lines == spec_key_lines(plain).lines

@@ -325,3 +325,27 @@ def test_a_missing_catalogue_file_names_the_spec_key(tmp_path: Path) -> None:
     path.write_text(SCOOTER + '\n[catalogue]\nmotors = ["mine.toml"]\n')
     code, _, err = run("size", str(path))
     assert code == 2 and "catalogue.motors[0]" in err and "mine.toml" in err
+
+
+def test_a_spec_saved_with_a_byte_order_mark_sizes_as_without(tmp_path: Path) -> None:
+    # "UTF-8 with BOM" (Windows editors): the mark is not TOML, but what it means is clear
+    city = ROOT / "specs" / "city-car.toml"
+    marked = tmp_path / "city-car.toml"
+    marked.write_bytes(b"\xef\xbb\xbf" + city.read_bytes())
+    code, out, err = run("size", str(marked), "--json")
+    assert code == 0, err
+    data, plain = json.loads(out), json.loads(run("size", str(city), "--json")[1])
+    assert data.pop("spec") == str(marked) and plain.pop("spec") == str(city)
+    assert data == plain  # the rules' lines too
+
+
+def test_a_key_on_the_line_of_a_byte_order_mark_keeps_its_line(tmp_path: Path) -> None:
+    text = (ROOT / "specs" / "city-car.toml").read_text(encoding="utf-8")
+    body = 'nmae = "x"\n' + "\n".join(
+        x for x in text.splitlines() if not x.startswith(("#", "name"))
+    )
+    marked = tmp_path / "typo.toml"
+    marked.write_bytes(b"\xef\xbb\xbf" + body.encode("utf-8"))
+    code, out, err = run("check", str(marked), "--format", "github")
+    assert code == 2
+    assert out.startswith(f"::error file={marked},line=1,title=evcalc%3A bad input::nmae: ")
