@@ -219,21 +219,22 @@ def sweep_batch(n: int) -> dict[str, float]:
 
 
 def sweep_check(n: int) -> dict[str, float]:
-    """The batch check alone (default workers) on the designs of :func:`sweep_batch`: what a
-    sweep over batchable keys is measured against. [1/s]"""
+    """The batch check alone (default workers) on the designs of :func:`sweep_batch`, on the
+    cycle the sweep checks them on: what a sweep over batchable keys is measured against.
+    [1/s]"""
     import itertools
 
     from evcalc.catalogue.arrays import cell_arrays, motor_arrays
     from evcalc.catalogue.loader import load_catalogue
-    from evcalc.cycles import builtin_cycle
     from evcalc.physics.cycle import steps
     from evcalc.sizing.cycle_batch import PackBatch, check_batch
-    from evcalc.sizing.cycle_check import design_batch
+    from evcalc.sizing.cycle_check import design_batch, spec_cycle
     from evcalc.sizing.demand import mass_breakdown
     from evcalc.sizing.pack import soc_window, voltage_limit
     from evcalc.spec import load_spec
 
-    spec = load_spec(ROOT / "specs" / "city-car.toml")
+    path = ROOT / "specs" / "city-car.toml"
+    spec = load_spec(path)
     catalogue = load_catalogue()
     motor, cell = catalogue.motor("vw-app310"), catalogue.cell("lg-inr21700-m50lt")
     parallel = max(1, n // 200)
@@ -266,7 +267,8 @@ def sweep_check(n: int) -> dict[str, float]:
         soc_start=np.ones(m),
         soc_low=np.array([lows[c[2]] for c in combos]),
     )
-    cycle = builtin_cycle("wltc3b")
+    # the cycle as the sweep checks it: WLTC 3b capped at the car's 120 km/h top speed
+    cycle = spec_cycle(spec, str(path), override="wltc3b")
     st = steps(cycle.time, cycle.speed, cycle.grade)
     motors, cells = motor_arrays([motor]), cell_arrays([cell])
     start = time.perf_counter()
