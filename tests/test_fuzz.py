@@ -431,17 +431,7 @@ class Case:
 
 # Failures in code other engineers own, reported to them with the input: tolerated here (and
 # counted, bench/fuzz.py prints them) until fixed there. (what, pattern in the failure text)
-KNOWN: list[tuple[str, re.Pattern[str]]] = [
-    (
-        "evcalc sweep with more files than it takes names none of them (evcalc/cli_sweep.py)",
-        re.compile(r"error: give a sweep file, or a spec and optionally a sweep file\n"),
-    ),
-    (
-        "evcalc sweep --plot FILE that matplotlib cannot write (out.txt, a missing folder): "
-        "a traceback (evcalc/report/sweep.py)",
-        re.compile(r'report/sweep\.py", line \d+, in plot_front'),
-    ),
-]
+KNOWN: list[tuple[str, re.Pattern[str]]] = []
 KNOWN_SEEN: Counter[str] = Counter()
 
 
