@@ -202,6 +202,16 @@ def _cycle(
             emit(trace_csv(check, motor), trace)
         if plot is not None and kind is not None and motor is not None:
             save_plot(plot_cycle(check, motor), plot, kind)
+    elif plot is not None or trace is not None:
+        # nothing to draw or trace: say so, rather than leave the files silently unwritten
+        given = " and ".join(
+            f"{option} {path}" for option, path in (("--plot", plot), ("--trace", trace)) if path
+        )
+        typer.echo(
+            f"evcalc: {given}: not written: the design is infeasible before the cycle check "
+            "(the reasons follow)",
+            err=True,
+        )
     _report(design, ("cycle",), as_json, output)
 
 

@@ -143,3 +143,19 @@ def test_plot_without_matplotlib_says_how_to_get_it(tmp_path: Path) -> None:
     assert done.returncode == 2
     assert "matplotlib" in done.stderr and "evcalc[plot]" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_plot_and_trace_of_a_design_infeasible_before_the_cycle_say_they_are_not_written(
+    tmp_path: Path,
+) -> None:
+    text = (ROOT / "specs" / "city-car.toml").read_text()
+    # a 1000 km/h car: no motor reaches it, so the cycle check never runs
+    spec = tmp_path / "fast.toml"
+    spec.write_text(text.replace('top_speed = "120 km/h"', 'top_speed = "1000 km/h"'))
+    assert 'top_speed = "1000 km/h"' in spec.read_text()
+    plot, trace = tmp_path / "run.png", tmp_path / "run.csv"
+    code, out, err = run("cycle", str(spec), "--plot", str(plot), "--trace", str(trace))
+    assert code == 1
+    assert f"--plot {plot} and --trace {trace}: not written" in err
+    assert not plot.exists() and not trace.exists()
+    assert "Infeasible" in out
