@@ -129,7 +129,9 @@ def render_check(outcomes: Sequence[Outcome], console: Printer) -> None:
     """``evcalc check --format text``: a table per spec, then the tally."""
     for o in outcomes:
         if o.design is None or o.design.rules is None:
-            console.print(f"[bold]{esc(o.file)}[/]: [bold red]error[/]: {esc(_error_text(o))}")
+            # a TOML error quotes its line below the message: each line escaped on its own
+            text = "\n".join(esc(line) for line in _error_text(o).split("\n"))
+            console.print(f"[bold]{esc(o.file)}[/]: [bold red]error[/]: {text}")
             console.print("")
             continue
         report = o.design.rules

@@ -261,3 +261,14 @@ def test_a_bad_spec_name_is_shown_escaped_on_stderr(tmp_path: Path) -> None:
         assert code == 2
         assert err.startswith(f"evcalc: error: {tmp_path}/no\\x1b[31mred.toml: ")
         assert "\x1b" not in err
+
+
+def test_a_toml_error_in_the_text_report_keeps_its_quoted_line_on_a_line_of_its_own(
+    tmp_path: Path,
+) -> None:
+    spec = tmp_path / "twice.toml"
+    spec.write_text('format = 1\nname = "x"\n[vehicle]\ncurb_mass = 1\ncurb_mass = 2\n')
+    code, out, _ = run("check", str(spec))
+    assert code == 2
+    assert "\\n" not in out
+    assert "  5 | curb_mass = 2" in out.splitlines()
