@@ -60,20 +60,21 @@ class _Sink:
         self.writer, self.outcome = writer, outcome
         self.on_rows, self.progress = on_rows, progress
         self.next = 0
-        self.held: dict[int, list[dict[str, Any]]] = {}
+        self.held: dict[int, ChunkResult] = {}
 
     def add(self, result: ChunkResult) -> None:
-        self.held[result.number] = result.rows
+        self.held[result.number] = result
         while self.next in self.held:
-            rows = self.held.pop(self.next)
+            done = self.held.pop(self.next)
+            columns = done.columns
             with _deferred_interrupt():
-                self.writer.write(rows)
-                self.outcome.written += len(rows)
-                self.outcome.feasible += sum(1 for r in rows if r["feasible"])
-                self.outcome.batch += sum(1 for r in rows if r["evaluated_by"] == "batch")
+                self.writer.write(columns, done.size)
+                self.outcome.written += done.size
+                self.outcome.feasible += sum(map(bool, columns["feasible"]))
+                self.outcome.batch += columns["evaluated_by"].count("batch")
                 self.next += 1
             if self.on_rows is not None:
-                self.on_rows(rows)
+                self.on_rows(done.rows)
             if self.progress is not None:
                 self.progress(self.outcome.written)
 

@@ -84,16 +84,28 @@ _EMPTY: dict[str, Any] = dict.fromkeys(name for name, _ in FIGURES)
 
 
 class ChunkResult(NamedTuple):
-    """A chunk's rows, by column."""
+    """A chunk's rows, by column: the design index, the plan's keys, then :data:`FIGURES`,
+    each a list of one value per design in the chunk's order (lists travel between processes
+    and are written far faster than a dict per row)."""
 
     number: int
-    rows: list[dict[str, Any]]
+    columns: dict[str, list[Any]]
+    size: int
+
+    @property
+    def rows(self) -> list[dict[str, Any]]:
+        """The rows, one dict per design, keys in column order."""
+        names = list(self.columns)
+        values = self.columns.values()
+        return [dict(zip(names, row, strict=True)) for row in zip(*values, strict=True)]
 
 
 def evaluate_chunk(chunk: Chunk) -> ChunkResult:
     """The rows of a chunk's designs, in the chunk's order."""
     if chunk.route == "batch":
-        return ChunkResult(chunk.number, _batch_rows(chunk))
+        rows = _batch_rows(chunk)
+        names = ["design", *chunk.keys, *_EMPTY]
+        return ChunkResult(chunk.number, {n: [r[n] for r in rows] for n in names}, len(rows))
     from evcalc.pipeline import SIZE_STEPS, run
 
     rows = []
@@ -103,7 +115,8 @@ def evaluate_chunk(chunk: Chunk) -> ChunkResult:
         design = run(spec, chunk.spec_file, SIZE_STEPS, extra)
         row = {"design": index} | {k: column_value(value_at(spec, k)) for k in chunk.keys}
         rows.append(row | design_figures(design))
-    return ChunkResult(chunk.number, rows)
+    names = ["design", *chunk.keys, *_EMPTY]
+    return ChunkResult(chunk.number, {n: [r[n] for r in rows] for n in names}, len(rows))
 
 
 def column_value(value: Any) -> Any:
