@@ -103,9 +103,7 @@ class ChunkResult(NamedTuple):
 def evaluate_chunk(chunk: Chunk) -> ChunkResult:
     """The rows of a chunk's designs, in the chunk's order."""
     if chunk.route == "batch":
-        rows = _batch_rows(chunk)
-        names = ["design", *chunk.keys, *_EMPTY]
-        return ChunkResult(chunk.number, {n: [r[n] for r in rows] for n in names}, len(rows))
+        return ChunkResult(chunk.number, _batch_columns(chunk), chunk.size)
     from evcalc.pipeline import SIZE_STEPS, run
 
     rows = []
@@ -294,15 +292,17 @@ def _batch_inputs(chunk: Chunk, spec: Spec) -> dict[str, list[Any]]:
         if key in chunk.keys:
             i = chunk.keys.index(key)
             parse = parsers[key]
-            cache: dict[str, Any] = {}
-            column = []
-            for _, values in chunk.items:
-                raw = values[i]
-                text = repr(raw)
-                if text not in cache:
-                    cache[text] = parse(raw)
-                column.append(cache[text])
-            out[key] = column
+            raw = [values[i] for _, values in chunk.items]
+            # the items share the plan's value objects: each object is parsed once (and each
+            # text once, whatever objects spell it)
+            by_text: dict[str, Any] = {}
+            by_object: dict[int, Any] = {}
+            for value in {id(v): v for v in raw}.values():
+                text = repr(value)
+                if text not in by_text:
+                    by_text[text] = parse(value)
+                by_object[id(value)] = by_text[text]
+            out[key] = list(map(by_object.__getitem__, map(id, raw)))
         else:
             out[key] = [defaults[key]] * len(chunk.items)
     return out
@@ -376,30 +376,29 @@ def fixed_pack_reasons(
         "regen current": needs.n_regen,
     }
     peak, v_low, limit_v = needs.peak_power, needs.voltage_low, needs.voltage_limit
-    sags = np.full(len(counts), v_low)
-    if peak > 0:
-        r_pack = bp.pack_resistance(cell.dc_resistance, needs.series, counts)
-        sags = bp.terminal_voltage(v_low, r_pack, bp.pack_current(peak, v_low, r_pack))
     b = spec.battery
     masses = np.asarray(bp.pack_mass(cell.mass, needs.series, counts, b.pack_mass_factor))
-    for k, p in enumerate(parallel):
-        out = reasons[k]
-        for what, n in wanted.items():
-            if n > p:
-                out.append(f"{what} needs {n} in parallel, the spec fixes {p}")
-        sag = float(sags[k])
-        if peak > 0 and not sag >= limit_v * (1 - 1e-9):
-            out.append(
+    # each kind of reason for every count that has it, kind by kind: a count's reasons come
+    # in the order size_pack gives them
+    for what, n in wanted.items():
+        for k in np.flatnonzero(n > counts).tolist():
+            reasons[k].append(f"{what} needs {n} in parallel, the spec fixes {parallel[k]}")
+    if peak > 0:
+        r_pack = bp.pack_resistance(cell.dc_resistance, needs.series, counts)
+        sags = np.asarray(bp.terminal_voltage(v_low, r_pack, bp.pack_current(peak, v_low, r_pack)))
+        for k in np.flatnonzero(~(sags >= limit_v * (1 - 1e-9))).tolist():
+            sag = float(sags[k])
+            reasons[k].append(
                 f"at peak power ({peak / 1000:.4g} kW) and the end of the usable range the "
                 f"terminal voltage sags to {sag:.4g} V, below the {limit_v:.4g} V limit"
                 if math.isfinite(sag)
-                else f"{needs.series}s{p}p cannot deliver the peak {peak / 1000:.4g} kW "
-                "at the end of the usable range at any current"
+                else f"{needs.series}s{parallel[k]}p cannot deliver the peak "
+                f"{peak / 1000:.4g} kW at the end of the usable range at any current"
             )
-        mass = float(masses[k])
-        if b.pack_in_curb_mass and mass >= spec.vehicle.curb_mass:
-            out.append(
-                f"the pack ({mass:.4g} kg) weighs as much as the curb mass "
+    if b.pack_in_curb_mass:
+        for k in np.flatnonzero(masses >= spec.vehicle.curb_mass).tolist():
+            reasons[k].append(
+                f"the pack ({float(masses[k]):.4g} kg) weighs as much as the curb mass "
                 f"({spec.vehicle.curb_mass:.4g} kg) said to include it; set "
                 "battery.pack_in_curb_mass = false to add it instead"
             )
@@ -416,84 +415,103 @@ _KIND_WORDS = {
 }
 
 
-def _batch_rows(chunk: Chunk) -> list[dict[str, Any]]:
+def _finite(values: NDArray[np.float64]) -> list[float | None]:
+    """The values as floats, None where not finite (:func:`_num` of each)."""
+    out: list[float | None] = values.tolist()
+    for k in np.flatnonzero(~np.isfinite(values)).tolist():
+        out[k] = None
+    return out
+
+
+def _scatter(values: list[Any], at: list[int], n: int) -> list[Any]:
+    """A column of ``n`` rows: ``values`` at the rows ``at``, None elsewhere."""
+    if len(at) == n:
+        return values
+    out: list[Any] = [None] * n
+    for k, i in enumerate(at):
+        out[i] = values[k]
+    return out
+
+
+def _cells(values: list[Any]) -> list[Any]:
+    """:func:`column_value` of each value (numbers and text are their own cells)."""
+    if set(map(type, values)) <= {int, float, str, bool, type(None)}:
+        return values
+    return [column_value(v) for v in values]
+
+
+def _batch_columns(chunk: Chunk) -> dict[str, list[Any]]:
+    """The columns of a batch chunk's rows: what depends on the payload and ratio once per
+    distinct pair, the pack's needs once per (pair, series), the figures of every design
+    on arrays."""
     from evcalc.physics import battery as bp
 
     group = _group(chunk)
     spec, cell, motor = group.spec, group.cell, group.motor
     b = spec.battery
+    n = chunk.size
     inputs = _batch_inputs(chunk, spec)
     payload = np.asarray(inputs["vehicle.payload"], dtype=np.float64)
     ratio = np.asarray(inputs["powertrain.gear_ratio"], dtype=np.float64)
-    series = [int(x) for x in inputs["battery.series"]]
-    parallel = [int(x) for x in inputs["battery.parallel"]]
+    series = np.fromiter(map(int, inputs["battery.series"]), dtype=np.int64, count=n)
+    parallel = np.fromiter(map(int, inputs["battery.parallel"]), dtype=np.int64, count=n)
     # a pack not in the curb mass adds to the vehicle as the pipeline's mass closure does
     pack_mass = np.asarray(bp.pack_mass(cell.mass, series, parallel, b.pack_mass_factor))
     shifted = payload if b.pack_in_curb_mass else payload + pack_mass
-    group_values = {k: column_value(value_at(spec, k)) for k, _ in chunk.group}
+    # the distinct (payload, ratio) pairs in order of first appearance; each row's number
+    first: dict[tuple[float, float], int] = {}
+    of_pair = [
+        first.setdefault(k, len(first)) for k in zip(shifted.tolist(), ratio.tolist(), strict=True)
+    ]
+    by_pair = {key: _pair_design(group, *key) for key in first}
+    pairs = list(by_pair.values())
+
+    def spread(per_pair: list[Any]) -> list[Any]:
+        return list(map(per_pair.__getitem__, of_pair))
+
     count = spec.powertrain.motor_count
-    rows: list[dict[str, Any]] = []
-    varied = [k for k in BATCH_KEYS if k in chunk.keys]
-    by_pack: dict[tuple[float, float, int], list[int]] = {}
-    pairs: list[Design] = []
-    for i in range(len(chunk.items)):
-        key = (float(shifted[i]), float(ratio[i]))
-        pair = _pair_design(group, *key)
-        pairs.append(pair)
-        row: dict[str, Any] = {"design": chunk.items[i][0]}
-        row |= {k: group_values.get(k) for k in chunk.keys}
-        row |= {k: column_value(inputs[k][i]) for k in varied}
-        row |= _EMPTY
-        row.update(
-            evaluated_by="batch",
-            motor=motor.id,
-            motor_count=count,
-            gear_ratio=key[1],
-            mass_kg=_num(pair.demand.mass.total),
-            motor_mass_kg=motor.mass * count,
-            stability_margin=_stability_margin(pair),
-            cycle=None if pair.drive_cycle is None else pair.drive_cycle.name,
-            reasons=list(pair.reasons),
-        )
-        rows.append(row)
-        choice = pair.motor
-        if choice is None or choice.motor is None or choice.ratio is None:
-            continue  # the motor step failed: as in the pipeline, no pack and no cycle step
-        if pair.performance is not None:
-            row.update(_performance(pair.performance))
-        by_pack.setdefault((*key, series[i]), []).append(i)
-    checked: list[int] = []
-    for (load, i_ratio, s), members in by_pack.items():
-        pair = pairs[members[0]]
-        needs = _pack_needs(group, pair, (load, i_ratio), s)
-        counts = [parallel[i] for i in members]
-        reasons, masses = fixed_pack_reasons(spec, needs.pack, needs.reasons, counts)
-        per_string = _usable(group, s)[0]
-        energy = bp.pack_energy(cell.voltage_nominal, cell.capacity, s, np.asarray(counts))
-        for k, i in enumerate(members):
-            p, mass = counts[k], float(masses[k])
-            cost = None if cell.price_usd is None else cell.price_usd * s * p
-            rows[i]["reasons"] += [f"the {s}s{p}p pack of {cell.id}: {r}" for r in reasons[k]]
-            rows[i].update(
-                cell=cell.id,
-                series=s,
-                parallel=p,
-                cells=s * p,
-                pack_mass_kg=mass,
-                powertrain_mass_kg=motor.mass * count + mass,
-                cost_usd=_cost(motor, count, cost),
-                pack_energy_wh=float(energy[k]) / WATT_HOUR,
-                usable_energy_wh=per_string * p / WATT_HOUR,
-                voltage_nominal_v=s * cell.voltage_nominal,
-            )
-        checked += members
-    if checked:
-        checked.sort()
-        _cycle_checks(group, rows, pairs, checked)
-    for row in rows:
-        row["feasible"] = not row["reasons"]
-        row["reasons"] = "; ".join(row["reasons"])
-    return rows
+    group_values = {k: column_value(value_at(spec, k)) for k, _ in chunk.group}
+    columns: dict[str, list[Any]] = {"design": [index for index, _ in chunk.items]}
+    for key in chunk.keys:
+        in_batch = key in BATCH_KEYS
+        columns[key] = _cells(inputs[key]) if in_batch else [group_values.get(key)] * n
+    figures: dict[str, list[Any]] = {
+        "evaluated_by": ["batch"] * n,
+        "motor": [motor.id] * n,
+        "motor_count": [count] * n,
+        "gear_ratio": ratio.tolist(),
+        "cycle": spread([None if p.drive_cycle is None else p.drive_cycle.name for p in pairs]),
+        "mass_kg": spread([_num(p.demand.mass.total) for p in pairs]),
+        "motor_mass_kg": [motor.mass * count] * n,
+        "stability_margin": spread([_stability_margin(p) for p in pairs]),
+    }
+    # as in the pipeline, a pair whose motor step failed has no performance, pack or cycle
+    sized = [
+        p.motor is not None and p.motor.motor is not None and p.motor.ratio is not None
+        for p in pairs
+    ]
+    performance = [
+        _performance(p.performance) if ok and p.performance is not None else {}
+        for p, ok in zip(pairs, sized, strict=True)
+    ]
+    for name in ("accel_time_s", "top_speed_m_per_s", "accel_margin"):
+        figures[name] = spread([f.get(name) for f in performance])
+    rows = np.flatnonzero(np.array(spread(sized), dtype=bool))
+    more: dict[int, list[str]] = {}  # a row's reasons after its pair's, in the pipeline's order
+    if rows.size:
+        at = rows.tolist()
+        checked = _pack_columns(group, by_pair, of_pair, rows, ratio, series, parallel, more)
+        for name, values in checked.items():
+            figures[name] = _scatter(values, at, n)
+    reasons = [list(p.reasons) for p in pairs]
+    figures["reasons"] = spread(["; ".join(r) for r in reasons])
+    figures["feasible"] = spread([not r for r in reasons])
+    for i, found in more.items():
+        figures["reasons"][i] = "; ".join([*reasons[of_pair[i]], *found])
+        figures["feasible"][i] = False
+    for name in _EMPTY:
+        columns[name] = figures[name] if name in figures else [None] * n
+    return columns
 
 
 def _usable(group: _Group, series: int) -> tuple[float, float, float, float]:
@@ -519,58 +537,117 @@ def _usable(group: _Group, series: int) -> tuple[float, float, float, float]:
     return values
 
 
-def _cycle_checks(
-    group: _Group, rows: list[dict[str, Any]], pairs: list[Design], checked: list[int]
-) -> None:
-    """The drive-cycle check of the rows ``checked``, in one batch, and their range."""
+def _pack_columns(
+    group: _Group,
+    pairs: dict[tuple[float, float], Design],
+    of_pair: list[int],
+    rows: NDArray[np.intp],
+    ratio: NDArray[np.float64],
+    series: NDArray[np.int64],
+    parallel: NDArray[np.int64],
+    more: dict[int, list[str]],
+) -> dict[str, list[Any]]:
+    """The pack and cycle figures of the chunk's ``rows`` whose motor step passed, a value
+    per row (``of_pair``: each row's pair), and the drive-cycle check of them all in one
+    batch; their reasons go to ``more``. ``pairs``: the pipeline's design of each (payload,
+    ratio), in the order ``of_pair`` numbers them."""
+    from evcalc.physics import battery as bp
     from evcalc.physics.cycle import steps
     from evcalc.sizing.cycle_batch import KINDS, PackBatch, check_batch
     from evcalc.sizing.cycle_check import design_batch
 
-    spec = group.spec
-    cycle = pairs[checked[0]].drive_cycle
+    spec, cell, motor = group.spec, group.cell, group.motor
+    count = spec.powertrain.motor_count
+    m = len(rows)
+    at = rows.tolist()
+    pair_rows = np.asarray(of_pair, dtype=np.intp)[rows]
+    s_rows, p_rows = series[rows], parallel[rows]
+    keys, designed = list(pairs), list(pairs.values())
+    masses = np.empty(m)
+    # per row: the usable energy per string as pack sizing and as the cycle check compute
+    # it, the voltage limit, the state of charge where the usable energy runs out
+    windows = np.empty((4, m))
+    # the rows of one pair and series count (in row order) share their pack's needs
+    order = np.lexsort((s_rows, pair_rows))
+    u_sorted, s_sorted = pair_rows[order], s_rows[order]
+    change = (u_sorted[1:] != u_sorted[:-1]) | (s_sorted[1:] != s_sorted[:-1])
+    starts = [0, *(np.flatnonzero(change) + 1).tolist()]
+    for a, z in zip(starts, [*starts[1:], m], strict=True):
+        members = order[a:z]
+        u, s = int(u_sorted[a]), int(s_sorted[a])
+        needs = _pack_needs(group, designed[u], keys[u], s)
+        counts = p_rows[members].tolist()
+        reasons, group_masses = fixed_pack_reasons(spec, needs.pack, needs.reasons, counts)
+        masses[members] = group_masses
+        windows[:, members] = np.array(_usable(group, s))[:, None]
+        for k, i in enumerate(members.tolist()):
+            if reasons[k]:
+                label = f"the {s}s{counts[k]}p pack of {cell.id}: "
+                more.setdefault(at[i], []).extend(label + r for r in reasons[k])
+    energy = np.asarray(bp.pack_energy(cell.voltage_nominal, cell.capacity, s_rows, p_rows))
+    cost: list[Any] = [None] * m
+    # as the pipeline's Python floats do: an overflow is inf, not a warning
+    with np.errstate(over="ignore", invalid="ignore"):
+        if cell.price_usd is not None and motor.price_usd is not None:
+            cost = (motor.price_usd * count + cell.price_usd * s_rows * p_rows).tolist()
+        out: dict[str, list[Any]] = {
+            "cell": [cell.id] * m,
+            "series": s_rows.tolist(),
+            "parallel": p_rows.tolist(),
+            "cells": (s_rows * p_rows).tolist(),
+            "pack_mass_kg": masses.tolist(),
+            "powertrain_mass_kg": (motor.mass * count + masses).tolist(),
+            "cost_usd": cost,
+            "pack_energy_wh": (energy / WATT_HOUR).tolist(),
+            "usable_energy_wh": (windows[0] * p_rows / WATT_HOUR).tolist(),
+            "voltage_nominal_v": (s_rows * cell.voltage_nominal).tolist(),
+        }
+
+    cycle = designed[int(pair_rows[0])].drive_cycle
     assert cycle is not None
     if group.steps is None:
         group.steps = steps(cycle.time, cycle.speed, cycle.grade)
-    n = len(checked)
-    series = [int(rows[j]["series"]) for j in checked]
-    parallel = np.array([rows[j]["parallel"] for j in checked], dtype=np.float64)
-    windows = [_usable(group, s) for s in series]
+    demand_masses = [p.demand.mass for p in designed]
     designs = design_batch(
         spec,
-        [pairs[j].demand.mass for j in checked],
-        np.zeros(n, dtype=np.intp),
-        np.array([rows[j]["gear_ratio"] for j in checked]),
-        spec.powertrain.motor_count,
+        [demand_masses[u] for u in pair_rows.tolist()],
+        np.zeros(m, dtype=np.intp),
+        ratio[rows],
+        count,
     )
     packs = PackBatch(
-        cell=np.zeros(n, dtype=np.intp),
-        series=np.array(series, dtype=np.float64),
-        parallel=parallel,
-        voltage_limit=np.array([w[2] for w in windows]),
-        soc_start=np.ones(n),
-        soc_low=np.array([w[3] for w in windows]),
+        cell=np.zeros(m, dtype=np.intp),
+        series=s_rows.astype(np.float64),
+        parallel=p_rows.astype(np.float64),
+        voltage_limit=windows[2],
+        soc_start=np.ones(m),
+        soc_low=windows[3],
     )
     result = check_batch(group.steps, designs, group.motors, packs, group.cells, workers=1)
     distance, needed = result.distance, spec.requirements.range
     violations = np.stack([result.violation_steps[kind] for kind in KINDS])
-    for k, j in enumerate(checked):
-        row = rows[j]
-        per_m = float(result.battery[k]) / distance if distance > 0 else 0.0
-        usable = windows[k][1] * int(parallel[k])
-        reach = usable / per_m if per_m > 0 else None
-        for kind, bad in zip(KINDS, violations[:, k], strict=True):
-            if bad:
-                row["reasons"].append(f"{_KIND_WORDS[kind]} at {int(bad)} steps of {cycle.name}")
-        if reach is not None and needed is not None and reach < needed * (1 - 1e-9):
-            row["reasons"].append(
-                f"range {reach / 1000:.4g} km on {cycle.name} is short of the required "
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        per_m = result.battery / distance if distance > 0 else np.zeros(m)
+        reaches = per_m > 0
+        reach = np.where(reaches, windows[1] * p_rows / np.where(reaches, per_m, 1.0), np.nan)
+        km = reach / 1000
+        out["energy_wh_per_km"] = _finite(per_m * 1000 / WATT_HOUR) if distance > 0 else [None] * m
+        out["range_km"] = _finite(km)
+        out["range_margin"] = (
+            [None] * m if needed is None or needed == 0 else _finite(reach / needed)
+        )
+        out["rms_torque_margin"] = _finite(result.rated_torque / result.rms_torque)
+        short = reaches & (reach < (np.inf if needed is None else needed * (1 - 1e-9)))
+    out["violation_steps"] = violations.sum(axis=0).tolist()
+    for kind, bad in zip(KINDS, violations, strict=True):
+        words = _KIND_WORDS[kind]
+        for k in np.flatnonzero(bad).tolist():
+            more.setdefault(at[k], []).append(f"{words} at {int(bad[k])} steps of {cycle.name}")
+    if needed is not None:
+        shown = km.tolist()
+        for k in np.flatnonzero(short).tolist():
+            more.setdefault(at[k], []).append(
+                f"range {shown[k]:.4g} km on {cycle.name} is short of the required "
                 f"{needed / 1000:.4g} km"
             )
-        row.update(
-            energy_wh_per_km=_num(per_m * 1000 / WATT_HOUR) if distance > 0 else None,
-            range_km=None if reach is None else _num(reach / 1000),
-            range_margin=_ratio(reach, needed),
-            rms_torque_margin=_ratio(float(result.rated_torque[k]), float(result.rms_torque[k])),
-            violation_steps=int(violations[:, k].sum()),
-        )
+    return out
