@@ -139,11 +139,10 @@ class Plan:
                 if pending:
                     yield flush()
                 for part in _batched(combos, BATCH_CHUNK):
-                    items = []
-                    for combo in part:
-                        items.append((index, own + tuple(v for vs in combo for v in vs)))
-                        index += 1
-                    yield Chunk(number, "batch", *common, tuple(items), group)
+                    values = [own + tuple(itertools.chain.from_iterable(c)) for c in part]
+                    items = tuple(zip(range(index, index + len(values)), values, strict=True))
+                    index += len(values)
+                    yield Chunk(number, "batch", *common, items, group)
                     number += 1
                 continue
             for combo in combos:
