@@ -126,7 +126,7 @@ def trapezoid_cycle(
         trace,
         description=(
             f"trapezoid: 0 to {v / KMH:.4g} km/h at {a:.4g} m/s^2, {cruise_text}, brake at "
-            f"{b:.4g} m/s^2, idle {rest:.4g} s; {repeat} time(s)"
+            f"{b:.4g} m/s^2, idle {rest:.4g} s" + ("" if repeat == 1 else f"; {repeat} times")
         ),
         source="synthetic (accelerate, cruise, brake, idle)",
     )

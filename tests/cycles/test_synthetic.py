@@ -122,3 +122,12 @@ def test_bad_parameters_name_the_key(change: dict[str, object], key: str, words:
         trapezoid_cycle(**params)  # type: ignore[arg-type]
     assert info.value.key == key
     assert words in str(info.value)
+
+
+def test_the_description_says_how_often_the_trip_repeats() -> None:
+    once = trapezoid_cycle(speed=V, acceleration=0.5, deceleration=1.0, cruise_distance=10.0)
+    ten = trapezoid_cycle(
+        speed=V, acceleration=0.5, deceleration=1.0, cruise_distance=10.0, idle=5.0, repeat=10
+    )
+    assert once.description.endswith("idle 0 s")
+    assert ten.description.endswith("idle 5 s; 10 times")
