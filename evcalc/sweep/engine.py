@@ -162,12 +162,17 @@ def _in_processes(
     count: int,
     evaluate: Callable[[Chunk], ChunkResult],
 ) -> None:
+    import gc
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("fork" if "fork" in methods else None)
     window = 3 * count
+    # forked workers share this process's objects: frozen, the cyclic collector no longer
+    # visits them, so a worker's collection does not copy every page they are on (one such
+    # collection took some 50 ms a worker) and this process's does not either
+    gc.freeze()
     pool = ProcessPoolExecutor(count, mp_context=context, initializer=_quiet_worker)
     pending: set[Future[ChunkResult]] = set()
     try:
@@ -189,6 +194,7 @@ def _in_processes(
             fill()
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+        gc.unfreeze()
 
 
 def _on_dask(
