@@ -448,9 +448,11 @@ def _expand(
         check = values if len(values) <= _VALIDATE_ALL else ends
         for v in check:
             _validated(base, [(key, v)], spec_file, where, key)
-        if sampling:
-            for v in (f"{a!r} {unit}" if unit else a, f"{b!r} {unit}" if unit else b):
-                _validated(base, [(key, v)], spec_file, where, key)
+        if sampling:  # the ends as the sample draws them: whole numbers for a count
+            whole = integer_key(key)
+            for end in (a, b):
+                x: float | int = round(end) if whole else end
+                _validated(base, [(key, f"{x!r} {unit}" if unit else x)], spec_file, where, key)
         return _Varied(key, where, values, (a, b, unit) if sampling else None)
     assert isinstance(value, list)
     if not value:

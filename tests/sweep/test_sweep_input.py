@@ -90,6 +90,20 @@ def test_a_latin_hypercube_sample_covers_each_range_once_per_stratum(
     assert {r["evaluated_by"] for r in rows} == {"batch"}
 
 
+def test_a_sample_over_a_count_draws_whole_numbers_within_the_range(
+    tmp_path: Path, fixed: Path
+) -> None:
+    out = tmp_path / "r.csv"
+    code, _, err = invoke(
+        "sweep", str(fixed), "--vary", "battery.parallel=15:45:1", "--sample", "12",
+        "--workers", "1", "-o", str(out),
+    )  # fmt: skip
+    assert code in (0, 1), err  # the range's ends were validated as 15.0, not a count
+    counts = [r["battery.parallel"] for r in read_rows(out)]
+    assert len(counts) == 12 and all(c.isdigit() and 15 <= int(c) <= 45 for c in counts)
+    assert len(set(counts)) >= 10  # one draw per stratum of 2.5 cells
+
+
 def test_outputs_hold_the_same_rows(tmp_path: Path, fixed: Path) -> None:
     import pyarrow.parquet as pq
 
