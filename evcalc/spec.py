@@ -120,7 +120,12 @@ class Vehicle(_Model):
     rolling_resistance_speed: Speed | None = Field(
         default=None, description="f = f0 (1 + (v / v_ref)^2) when given"
     )
-    rotating_mass_factor: Annotated[float, Q("count", ge=1)] = 1.0
+    rotating_mass_factor: Annotated[float, Q("count", ge=1)] = Field(
+        default=1.0,
+        description="a number, at least 1: m_eff / m of the rotating parts; when neither it "
+        "nor wheel_inertia is given, an estimated 1.03 applies (reported as an estimate); with "
+        "wheel_inertia alone, 1.0",
+    )
     wheel_inertia: Annotated[float, Q("inertia", ge=0)] = 0.0
     wheels: StrictInt | None = Field(
         default=None, ge=2, le=100, description="default: from the layout"

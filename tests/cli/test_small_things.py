@@ -61,6 +61,7 @@ def test_the_schema_states_the_validators_bounds() -> None:
     factor = vehicle["rotating_mass_factor"]
     assert factor["anyOf"][0]["minimum"] == 1
     assert "at least 1" in factor["description"]  # not the generic "e.g. 0.9"
+    assert "estimated 1.03 applies" in factor["description"]  # not only the 1.0 default
     assert vehicle["curb_mass"]["anyOf"][0]["exclusiveMinimum"] == 0
     assert vehicle["rolling_resistance"]["anyOf"][0]["exclusiveMaximum"] == 1
 
