@@ -11,6 +11,8 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 if TYPE_CHECKING:
+    from typer.models import CommandInfo, TyperInfo
+
     from evcalc.pipeline import Design
 
 app = typer.Typer(
@@ -484,8 +486,10 @@ def main() -> None:
     if "_EVCALC_COMPLETE" in os.environ or any(arg in wants for arg in sys.argv[1:2]):
         app._add_completion = True
         app()
+    elif sys.argv[1:] in ([], ["--help"]):
+        _listing()()
     else:
-        _only(sys.argv[1] if len(sys.argv) > 1 else "")()
+        _only(sys.argv[1])()
 
 
 def _only(name: str) -> typer.Typer:
@@ -506,6 +510,35 @@ def _only(name: str) -> typer.Typer:
             only.registered_commands, only.registered_groups = [], [group]
             return only
     return app
+
+
+def _listing() -> typer.Typer:
+    """The app as ``evcalc --help`` lists it: every command's name and help without its
+    options (building the options of all the commands is most of the help's time). A test
+    keeps its help equal to the whole app's."""
+    import copy
+
+    def bare(command: "CommandInfo") -> "CommandInfo":
+        callback = command.callback
+        assert callback is not None
+
+        def stand_in() -> None:  # pragma: no cover - never run: the listing only shows help
+            raise NotImplementedError
+
+        stand_in.__doc__ = callback.__doc__
+        listed = copy.copy(command)
+        listed.name, listed.callback = command.name or callback.__name__, stand_in
+        return listed
+
+    def hollow(group: "TyperInfo") -> "TyperInfo":
+        listed = copy.copy(group)
+        listed.typer_instance = typer.Typer(rich_markup_mode=None)
+        return listed
+
+    listing = copy.copy(app)
+    listing.registered_commands = [bare(c) for c in app.registered_commands]
+    listing.registered_groups = [hollow(g) for g in app.registered_groups]
+    return listing
 
 
 def _skip_plugin_discovery() -> None:

@@ -175,3 +175,17 @@ def test_the_stand_in_plugin_loader_finds_no_plugin_and_defers_the_rest() -> Non
     first, second = done.stdout.splitlines()
     assert first.split()[0] == "False" and float(first.split()[1]) == pytest.approx(1609)
     assert second == "[] pydantic"  # any other name loads pydantic's own module
+
+
+def test_the_listing_evcalc_help_builds_shows_what_the_whole_app_shows() -> None:
+    from evcalc.cli import _listing
+
+    whole = CliRunner().invoke(app, ["--help"], env={"COLUMNS": "100"})
+    listing = CliRunner().invoke(_listing(), ["--help"], env={"COLUMNS": "100"})
+    assert whole.exit_code == listing.exit_code == 0
+    assert listing.stdout == whole.stdout
+    assert "motors    The motor catalogue." in listing.stdout  # the groups are listed too
+    # and it holds no command's options: they are what makes the whole app slow to build
+    assert all(
+        c.callback and c.callback.__name__ == "stand_in" for c in _listing().registered_commands
+    )
