@@ -112,8 +112,17 @@ def plot_format(path: Path, option: str = "--plot") -> str:
             f"{option} needs matplotlib: pip install 'evcalc[plot]' (or pip install matplotlib)"
         ) from None
     given = f'{option}: given "{path}"'
-    kinds = FigureCanvasBase.get_supported_filetypes()
+    kinds = dict(FigureCanvasBase.get_supported_filetypes())
+    if not _tex_system():  # PGF is written through a LaTeX installation
+        kinds.pop("pgf", None)
     kind = path.suffix.lstrip(".").lower() or "png"
+    if kind == "pgf" and kind not in kinds:
+        from matplotlib import rcParams
+
+        raise UsageError(
+            f"{given}: PGF is written through LaTeX, and {rcParams['pgf.texsystem']} is not "
+            "installed; expected another format (.pdf, .svg, .png)"
+        )
     if kind not in kinds:
         raise UsageError(
             f"{given}; expected a file ending in .{', .'.join(sorted(kinds))} "
@@ -149,5 +158,17 @@ def save_plot(figure: Figure, path: Path, kind: str, option: str = "--plot") -> 
         raise UsageError(
             f'{option}: given "{path}": cannot write it: {exc.strerror or exc}'
         ) from None
+    except (RuntimeError, ValueError) as exc:  # a backend that cannot draw it here
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise UsageError(f'{option}: given "{path}": cannot draw it: {first}') from None
     finally:
         plt.close(figure)
+
+
+def _tex_system() -> bool:
+    """Whether the LaTeX program matplotlib writes PGF with is installed."""
+    import shutil
+
+    from matplotlib import rcParams
+
+    return shutil.which(str(rcParams["pgf.texsystem"])) is not None

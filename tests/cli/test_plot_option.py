@@ -139,3 +139,35 @@ def test_a_sweep_plot_in_another_format_is_written_in_it(tmp_path: Path) -> None
     assert code == 0, out + err
     assert "<svg" in plot.read_text()[:1000]
     assert f"front drawn to {plot}" in out
+
+
+@pytest.mark.parametrize("name", ["cycle", "sweep"])
+def test_a_pgf_plot_without_latex_is_refused_before_any_work(
+    tmp_path: Path, no_work: None, name: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # matplotlib lists PGF but writes it through LaTeX: without it savefig raised RuntimeError
+    monkeypatch.setattr("shutil.which", lambda program: None)
+    path = tmp_path / "run.pgf"
+    code, out, err = run(*command(name, path, tmp_path))
+    assert code == 2, out + err
+    assert err.startswith(f'evcalc: error: --plot: given "{path}": PGF is written through LaTeX')
+    assert "is not installed; expected another format" in err
+
+
+def test_a_figure_a_backend_cannot_draw_is_a_usage_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import matplotlib.figure
+
+    from evcalc.cli_io import save_plot
+    from evcalc.errors import UsageError
+
+    def refuses(self: object, *args: object, **kwargs: object) -> None:
+        raise RuntimeError("'xelatex' not found; install it\nmore detail")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", refuses)
+    with pytest.raises(UsageError) as caught:
+        save_plot(matplotlib.figure.Figure(), tmp_path / "run.pgf", "pgf")
+    assert str(caught.value) == (
+        f"--plot: given \"{tmp_path / 'run.pgf'}\": cannot draw it: 'xelatex' not found; install it"
+    )
