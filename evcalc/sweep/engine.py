@@ -164,15 +164,32 @@ def _in_processes(
 ) -> None:
     import gc
     import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("fork" if "fork" in methods else None)
-    window = 3 * count
     # forked workers share this process's objects: frozen, the cyclic collector no longer
     # visits them, so a worker's collection does not copy every page they are on (one such
-    # collection took some 50 ms a worker) and this process's does not either
+    # collection took some 50 ms a worker) and this process's does not either. Unfrozen after,
+    # unless the caller had frozen objects of its own (gc.unfreeze would release those too).
+    ours = gc.get_freeze_count() == 0
     gc.freeze()
+    try:
+        _run_pool(chunks, sink, count, evaluate, context)
+    finally:
+        if ours:
+            gc.unfreeze()
+
+
+def _run_pool(
+    chunks: Iterator[Chunk],
+    sink: _Sink,
+    count: int,
+    evaluate: Callable[[Chunk], ChunkResult],
+    context: Any,
+) -> None:
+    from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+
+    window = 3 * count
     pool = ProcessPoolExecutor(count, mp_context=context, initializer=_quiet_worker)
     pending: set[Future[ChunkResult]] = set()
     try:
@@ -194,7 +211,6 @@ def _in_processes(
             fill()
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
-        gc.unfreeze()
 
 
 def _on_dask(

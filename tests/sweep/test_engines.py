@@ -123,3 +123,23 @@ def test_ctrl_c_stops_worker_processes_and_keeps_the_rows(tmp_path: Path) -> Non
     assert [int(r["design"]) for r in rows] == list(range(len(rows)))
     assert f"interrupted after {len(rows)} of 13867 designs" in err
     assert os.path.getsize(out) > 0
+
+
+def test_worker_processes_leave_the_collector_as_they_found_it() -> None:
+    """The pool freezes this process's objects while it runs (forked workers then leave their
+    pages alone) and unfreezes them after, but never what the caller froze itself."""
+    probe = (
+        "import gc, types\n"
+        "import evcalc.sweep.engine as e\n"
+        "from evcalc.sweep.evaluate import evaluate_chunk\n"
+        "sink = types.SimpleNamespace(held={})\n"
+        "e._in_processes(iter(()), sink, 2, evaluate_chunk)\n"
+        "print(gc.get_freeze_count())\n"
+        "gc.freeze()\n"
+        "mine = gc.get_freeze_count()\n"
+        "e._in_processes(iter(()), sink, 2, evaluate_chunk)\n"
+        "print(mine > 0, gc.get_freeze_count() >= mine)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["0", "True", "True"]
