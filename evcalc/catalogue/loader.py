@@ -253,16 +253,31 @@ def _cache_path(files: Sequence[Path]) -> Path | None:
     return Path(root) / "evcalc" / f"catalogue-{key.hexdigest()[:16]}.pickle"
 
 
+_KEPT_CACHES = 4
+"""Cache files kept (the newest): a few evcalc versions or environments may share the folder,
+and each change of the catalogue or its code writes a new file."""
+
+
 def _write_cache(path: Path, catalogue: Catalogue) -> None:
-    """Write the cache atomically; a read-only home only costs the speed-up."""
+    """Write the cache atomically, then remove all but the newest few cache files; a
+    read-only home only costs the speed-up."""
+    tmp = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
         with os.fdopen(fd, "wb") as handle:
             pickle.dump(catalogue, handle, protocol=pickle.HIGHEST_PROTOCOL)
         os.replace(tmp, path)
+        tmp = None
+        caches = sorted(path.parent.glob("catalogue-*.pickle"), key=lambda p: p.stat().st_mtime_ns)
+        for stale in caches[:-_KEPT_CACHES]:
+            if stale != path:
+                stale.unlink(missing_ok=True)
     except OSError:
         pass
+    finally:
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
 
 
 def _add_file(

@@ -95,3 +95,22 @@ def test_the_ocv_curves_and_energies_kept_per_curve_equal_fresh_ones() -> None:
     nmc = ocv_curve_of("NMC", 2.5, 4.2, (), ())[1]
     assert ocv_curve_of("NMC", 3.0, 4.2, (), ())[1][0] == pytest.approx(3.0) != nmc[0]
     assert cells["samsung-inr18650-25r"].usable_energy(4.2) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_writing_the_cache_keeps_only_the_newest_few(fresh_cache: Path) -> None:
+    import os
+
+    fresh_cache.mkdir(parents=True)
+    stale = []
+    for i in range(6):  # left by earlier versions, oldest first
+        old = fresh_cache / f"catalogue-old{i}.pickle"
+        old.write_bytes(b"stale")
+        os.utime(old, ns=(1_000_000_000 * (i + 1), 1_000_000_000 * (i + 1)))
+        stale.append(old)
+    loader.load_catalogue()
+    left = sorted(p.name for p in fresh_cache.glob("catalogue-*.pickle"))
+    assert len(left) == loader._KEPT_CACHES
+    written = [n for n in left if not n.startswith("catalogue-old")]
+    assert len(written) == 1  # the new one, and the three newest of the old
+    assert [n for n in left if n.startswith("catalogue-old")] == [p.name for p in stale[-3:]]
+    assert not list(fresh_cache.glob("*.tmp"))
