@@ -17,6 +17,9 @@ never raising.
 
 from __future__ import annotations
 
+import functools
+import types
+from collections.abc import Mapping
 from pathlib import Path
 
 __all__ = ["KeyLines", "key_lines", "spec_key_lines"]
@@ -29,7 +32,8 @@ class KeyLines:
     does not write."""
 
     def __init__(self, lines: dict[str, int] | None = None) -> None:
-        self.lines: dict[str, int] = dict(lines or {})
+        # read-only: key_lines hands the same object to every caller of one text
+        self.lines: Mapping[str, int] = types.MappingProxyType(dict(lines or {}))
 
     def get(self, key: str) -> int | None:
         return self.lines.get(key)
@@ -55,8 +59,12 @@ def spec_key_lines(path: str | Path) -> KeyLines:
     return key_lines(text)
 
 
+@functools.lru_cache(maxsize=32)
 def key_lines(text: str) -> KeyLines:
-    """Every key path of a TOML document with the line it is first written on."""
+    """Every key path of a TOML document with the line it is first written on.
+
+    Kept per text (the result is read-only): a sweep judges the rules of every distinct
+    design of a spec on the same file, and scanning it took a fifth of each run."""
     # a byte-order mark before line 1 ("UTF-8 with BOM") is not part of its key: evcalc reads
     # the spec without it (evcalc.validation.read_toml)
     scanner = _Scanner(text.removeprefix("\ufeff"))

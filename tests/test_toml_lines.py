@@ -147,3 +147,13 @@ def test_a_spec_saved_with_a_byte_order_mark_has_the_same_lines(spec: Path, tmp_
         plain.write_text(body, encoding="utf-8")
         marked.write_bytes(b"\xef\xbb\xbf" + body.encode("utf-8"))
         assert spec_key_lines(marked).lines == spec_key_lines(plain).lines
+
+
+def test_the_lines_of_a_text_are_scanned_once_and_cannot_be_changed() -> None:
+    text = '[vehicle]\ncurb_mass = "1 kg"\n'
+    first = key_lines(text)
+    assert key_lines(text) is first  # a sweep asks for the same spec's lines per design
+    assert first.get("vehicle.curb_mass") == 2
+    with pytest.raises(TypeError):
+        first.lines["vehicle.curb_mass"] = 9  # type: ignore[index]
+    assert key_lines(text + "payload = 1\n") is not first
