@@ -28,7 +28,7 @@ import numpy as np
 
 from evcalc.physics import roadload
 from evcalc.physics import stability as st
-from evcalc.sizing._search import bracket
+from evcalc.sizing._search import crossing
 from evcalc.sizing.demand import Demand, constant_force_for_time, resistance
 from evcalc.spec import Spec, StabilityOptions
 from evcalc.units import STANDARD_GRAVITY
@@ -343,12 +343,14 @@ def climbable_slope(stab: Stability, spec: Spec, demand: Demand, speed: float) -
     low, high = 0.0, stab.grade_limit
     if not math.isfinite(high):
         high = 100.0
-    if surplus(low) <= 0.0:
+    at_low = surplus(low)
+    at_high = surplus(high) if at_low > 0.0 else 0.0
+    if at_low <= 0.0:
         slope = 0.0
-    elif surplus(high) >= 0.0:
+    elif at_high >= 0.0:
         slope = high
     else:
-        slope = bracket(lambda x: surplus(x) < 0.0, low, high)[0]
+        slope = crossing(surplus, low, high, at_low, at_high)[0]
     slip, lift = stab.tyre_limits(mass, slope, speed)
     if slip <= lift:
         return slope, f"traction ({_axle_word(stab.geometry.driven_axle)} driven)"

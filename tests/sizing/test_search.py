@@ -5,8 +5,10 @@ from __future__ import annotations
 import math
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
-from evcalc.sizing._search import bracket
+from evcalc.sizing._search import bracket, crossing
 
 
 def test_bracket_finds_a_threshold_beyond_the_first_guess() -> None:
@@ -18,3 +20,39 @@ def test_bracket_finds_a_threshold_beyond_the_first_guess() -> None:
 
 def test_bracket_gives_up_past_the_ceiling() -> None:
     assert bracket(lambda x: False, 0.0, 1.0, ceiling=1e3) == (512.0, math.inf)
+
+
+@given(
+    root=st.floats(0.01, 0.99),
+    steep=st.floats(0.1, 1e4),
+    kink=st.floats(0.0, 1.0),
+    bend=st.floats(0.0, 3.0),
+)
+def test_crossing_agrees_with_bisection(
+    root: float, steep: float, kink: float, bend: float
+) -> None:
+    """A falling continuous function with a kink (the lesser of two limits, as the grade's
+    traction and tip-back are): the Illinois bracket holds the same crossing as bisection."""
+
+    def f(x: float) -> float:
+        return min(steep * (root - x) * (1.0 + bend * x * x), steep * (root - x) + kink)
+
+    low, high = crossing(f, 0.0, 1.0, f(0.0), f(1.0))
+    assert f(low) >= 0.0 > f(high)
+    assert high - low <= 1e-9 * high
+    by_halves = bracket(lambda x: f(x) < 0.0, 0.0, 1.0)[0]
+    assert low == pytest.approx(by_halves, rel=2e-9, abs=1e-12)
+
+
+def test_crossing_needs_a_handful_of_evaluations_where_bisection_needs_thirty() -> None:
+    calls: list[float] = []
+
+    def f(x: float) -> float:
+        calls.append(x)
+        return 0.3 - x - 0.5 * x**3
+
+    crossing(f, 0.0, 1.0, f(0.0), f(1.0))
+    assert len(calls) - 2 <= 10
+    calls.clear()
+    bracket(lambda x: f(x) < 0.0, 0.0, 1.0)
+    assert len(calls) >= 29
