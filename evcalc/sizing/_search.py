@@ -72,3 +72,22 @@ def crossing(
                 f_high *= 0.5
             kept = 1
     return low, high
+
+
+def threshold(
+    f: Callable[[float], float],
+    low: float,
+    high: float,
+    ceiling: float = math.inf,
+    rel: float = 1e-9,
+) -> tuple[float, float]:
+    """:func:`bracket` for a continuous ``f``, non-negative at ``low``, that falls below zero
+    from the threshold up: ``high`` doubles until ``f(high) < 0`` (``(low, inf)`` past
+    ``ceiling``), then :func:`crossing` narrows the bracket."""
+    f_low, f_high = f(low), f(high)
+    while f_high >= 0.0:
+        low, f_low, high = high, f_high, high * 2.0
+        if high > ceiling:
+            return low, math.inf
+        f_high = f(high)
+    return crossing(f, low, high, f_low, f_high, rel)

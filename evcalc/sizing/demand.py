@@ -16,7 +16,7 @@ import numpy as np
 
 from evcalc.physics import drivetrain, roadload
 from evcalc.physics import motor as motor_physics
-from evcalc.sizing._search import bracket
+from evcalc.sizing._search import threshold
 from evcalc.spec import Spec
 
 SUSTAINED = ("top_speed", "grade")
@@ -220,8 +220,9 @@ def power_for_acceleration_time(
     The envelope is constant force P / v_b up to the base speed and constant power P above
     it, and never more than ``force_cap`` (the traction limit: more torque only spins the
     wheels); the time is the integral of m_eff dv / (F_available - F_resist) on the flat,
-    found for P by bisection (numpy only; scipy's import alone would exceed the start-up
-    budget). Returns infinity when no power below 1 GW suffices.
+    found for P where 1/t(P) - 1/t falls through zero (:func:`_lag`; numpy only, scipy's
+    import alone would exceed the start-up budget). Returns infinity when no power below 1 GW
+    suffices.
     """
     v_b = min(base_speed, target)
     grid = np.concatenate(
@@ -234,7 +235,7 @@ def power_for_acceleration_time(
         available = np.minimum(power * shape, force_cap)
         return float(roadload.acceleration_time(grid, available, resist, mass.effective))
 
-    return bracket(lambda power: time_at(power) <= time, 0.0, 1000.0, _POWER_CEILING)[1]
+    return threshold(lambda power: _lag(time, time_at(power)), 0.0, 1000.0, _POWER_CEILING)[1]
 
 
 def constant_force_for_time(
@@ -243,8 +244,9 @@ def constant_force_for_time(
     """The constant tyre force that reaches ``target`` from rest in ``time``. [N]
 
     The least peak force any envelope can meet "0 to v in t" with: a force that varies
-    must exceed this one somewhere. Found by bisection on t(F) = integral of
-    m_eff dv / (F - R(v)); infinity when no force below 1 GN suffices.
+    must exceed this one somewhere. Found where 1/t(F) - 1/t falls through zero
+    (:func:`_lag`), t(F) = integral of m_eff dv / (F - R(v)); infinity when no force below
+    1 GN suffices.
     """
     grid = np.linspace(0.0, target, 400)
     resist = np.asarray(resistance(spec, mass, grid, slope), dtype=float)
@@ -256,7 +258,14 @@ def constant_force_for_time(
             roadload.acceleration_time(grid, np.full_like(grid, force), resist, mass.effective)
         )
 
-    return bracket(lambda force: time_at(force) <= time, low, high, _FORCE_CEILING)[1]
+    return threshold(lambda force: _lag(time, time_at(force)), low, high, _FORCE_CEILING)[1]
+
+
+def _lag(time: float, reached: float) -> float:
+    """1/t - 1/t_reached: continuous as the time it takes falls, positive while it takes
+    longer than ``time`` (zero rate, 1/inf, where the target is never reached) and negative
+    once it takes less (a target reached at once: minus infinity). [1/s]"""
+    return 1.0 / time - (1.0 / reached if reached > 0.0 else math.inf)
 
 
 def default_base_speed(spec: Spec) -> float:

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from evcalc.sizing._search import bracket, crossing
+from evcalc.sizing._search import bracket, crossing, threshold
 
 
 def test_bracket_finds_a_threshold_beyond_the_first_guess() -> None:
@@ -56,3 +56,27 @@ def test_crossing_needs_a_handful_of_evaluations_where_bisection_needs_thirty() 
     calls.clear()
     bracket(lambda x: f(x) < 0.0, 0.0, 1.0)
     assert len(calls) >= 29
+
+
+@given(need=st.floats(1.0, 1e6), first=st.floats(0.5, 2e3))
+def test_threshold_agrees_with_bracket_on_a_time_that_falls_with_the_force(
+    need: float, first: float
+) -> None:
+    """t(F) = 1 / (F - 1) beyond F = 1 (never below it), as an acceleration time falls with the
+    force: the force making t = 1 / need is 1 + need, found from 1/t - 1/t(F) as from t(F) <= t."""
+    time = 1.0 / need
+
+    def time_at(force: float) -> float:
+        return 1.0 / (force - 1.0) if force > 1.0 else math.inf
+
+    def lag(force: float) -> float:
+        reached = time_at(force)
+        return 1.0 / time - (1.0 / reached if reached > 0.0 else math.inf)
+
+    found = threshold(lag, 0.0, first)[1]
+    assert found == pytest.approx(1.0 + need, rel=2e-9)
+    assert found == pytest.approx(bracket(lambda f: time_at(f) <= time, 0.0, first)[1], rel=2e-9)
+
+
+def test_threshold_gives_up_past_the_ceiling() -> None:
+    assert threshold(lambda x: 1.0, 0.0, 1.0, ceiling=1e3) == (512.0, math.inf)
