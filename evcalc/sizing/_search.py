@@ -1,39 +1,10 @@
-"""Bracketing a monotone threshold with numpy-free bisection (scipy stays off start-up)."""
+"""Bracketing where a continuous function falls through zero, numpy-free (scipy stays off
+start-up): the Illinois variant of regula falsi, after doubling to find a bracket."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-
-
-def bracket(
-    meets: Callable[[float], bool],
-    low: float,
-    high: float,
-    ceiling: float = math.inf,
-    rel: float = 1e-9,
-    steps: int = 100,
-) -> tuple[float, float]:
-    """Narrow ``(low, high)`` around the value where ``meets`` turns from false to true.
-
-    ``meets`` is false at ``low`` and, for a monotone condition, true from the threshold up.
-    ``high`` doubles until it meets (``(low, inf)`` when that passes ``ceiling``), then the
-    bracket halves until it is ``rel`` of ``high`` wide. Returns the last value that does not
-    meet and the first that does.
-    """
-    while not meets(high):
-        low, high = high, high * 2.0
-        if high > ceiling:
-            return low, math.inf
-    for _ in range(steps):
-        mid = 0.5 * (low + high)
-        if meets(mid):
-            high = mid
-        else:
-            low = mid
-        if high - low <= rel * high:
-            break
-    return low, high
 
 
 def crossing(
@@ -81,9 +52,10 @@ def threshold(
     ceiling: float = math.inf,
     rel: float = 1e-9,
 ) -> tuple[float, float]:
-    """:func:`bracket` for a continuous ``f``, non-negative at ``low``, that falls below zero
-    from the threshold up: ``high`` doubles until ``f(high) < 0`` (``(low, inf)`` past
-    ``ceiling``), then :func:`crossing` narrows the bracket."""
+    """Bracket the threshold of a continuous ``f``, non-negative at ``low``, that falls below
+    zero from the threshold up: ``high`` doubles until ``f(high) < 0`` (``(low, inf)`` past
+    ``ceiling``), then :func:`crossing` narrows the bracket. Returns the last value found
+    with ``f >= 0`` and the first with ``f < 0``."""
     f_low, f_high = f(low), f(high)
     while f_high >= 0.0:
         low, f_low, high = high, f_high, high * 2.0

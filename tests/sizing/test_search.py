@@ -1,14 +1,47 @@
-"""The threshold search behind the 0-to-v power, the constant-force need and the grade margin."""
+"""The threshold searches behind the 0-to-v power, the constant-force need and the grade
+margin, held to bisection."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from evcalc.sizing._search import bracket, crossing, threshold
+from evcalc.sizing._search import crossing, threshold
+
+
+def bracket(
+    meets: Callable[[float], bool],
+    low: float,
+    high: float,
+    ceiling: float = math.inf,
+    rel: float = 1e-9,
+    steps: int = 100,
+) -> tuple[float, float]:
+    """Bisection, the reference the searches are held to (evcalc used it before them):
+    narrow ``(low, high)`` around the value where ``meets`` turns from false to true.
+
+    ``meets`` is false at ``low`` and, for a monotone condition, true from the threshold up.
+    ``high`` doubles until it meets (``(low, inf)`` when that passes ``ceiling``), then the
+    bracket halves until it is ``rel`` of ``high`` wide. Returns the last value that does not
+    meet and the first that does.
+    """
+    while not meets(high):
+        low, high = high, high * 2.0
+        if high > ceiling:
+            return low, math.inf
+    for _ in range(steps):
+        mid = 0.5 * (low + high)
+        if meets(mid):
+            high = mid
+        else:
+            low = mid
+        if high - low <= rel * high:
+            break
+    return low, high
 
 
 def test_bracket_finds_a_threshold_beyond_the_first_guess() -> None:
