@@ -230,18 +230,29 @@ def _sweep(
     writer = open_writer(path, columns)
     progress, stop = _progress(plan.count, as_json)
     try:
-        outcome = run_sweep(
-            plan,
-            writer,
-            workers=workers,
-            dask=dask,
-            on_rows=front.add if (objectives or axes) else None,
-            progress=progress,
+        try:
+            outcome = run_sweep(
+                plan,
+                writer,
+                workers=workers,
+                dask=dask,
+                on_rows=front.add if (objectives or axes) else None,
+                progress=progress,
+            )
+        finally:
+            try:
+                stop()
+            finally:
+                writer.close()
+        return _finish(plan, outcome, path, front, objectives, axes, plot, kind, as_json)
+    except KeyboardInterrupt:
+        # Ctrl-C after the sweep's own handling (the last chunk written, the file closing or
+        # the summary printing): still an interruption, not a traceback or click's exit 1
+        typer.echo(
+            f"evcalc: interrupted; {path} holds the designs written (whole chunks, in order)",
+            err=True,
         )
-    finally:
-        stop()
-        writer.close()
-    return _finish(plan, outcome, path, front, objectives, axes, plot, kind, as_json)
+        return INTERRUPTED
 
 
 def _finish(

@@ -102,7 +102,7 @@ def test_ctrl_c_stops_worker_processes_and_keeps_the_rows(tmp_path: Path) -> Non
         "sweep",
         str(base),
         "--vary",
-        "battery.parallel=20:2000:1",
+        "battery.parallel=20:20000:1",  # long enough (about 140,000 designs) to be running
         "--vary",
         "powertrain.gear_ratio=10:13:0.5",
         "--workers",
@@ -119,9 +119,9 @@ def test_ctrl_c_stops_worker_processes_and_keeps_the_rows(tmp_path: Path) -> Non
     assert process.returncode == 130, err
     assert "Traceback" not in err
     rows = read_rows(out)
-    assert 2 <= len(rows) < 13_867
+    assert 2 <= len(rows) < 139_867
     assert [int(r["design"]) for r in rows] == list(range(len(rows)))
-    assert f"interrupted after {len(rows)} of 13867 designs" in err
+    assert f"interrupted after {len(rows)} of 139867 designs" in err
     assert os.path.getsize(out) > 0
 
 
@@ -143,3 +143,24 @@ def test_worker_processes_leave_the_collector_as_they_found_it() -> None:
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert done.stdout.split() == ["0", "True", "True"]
+
+
+def test_ctrl_c_after_the_last_chunk_is_still_an_interruption(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Ctrl-C while the file closes or the summary prints (the sweep itself done): exit 130
+    with the file named, not click's "Aborted!" and exit 1."""
+    import evcalc.cli_sweep
+
+    def interrupted(*args: object) -> int:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(evcalc.cli_sweep, "_finish", interrupted)
+    base = write_spec(tmp_path, "fixed", FIXED)
+    out = tmp_path / "rows.csv"
+    code, _, err = invoke(
+        "sweep", str(base), "--vary", "battery.parallel=29:31:1", "--workers", "1", "-o", str(out)
+    )
+    assert code == 130
+    assert f"evcalc: interrupted; {out} holds the designs written" in err
+    assert len(read_rows(out)) == 3  # the file was closed whole
