@@ -124,6 +124,21 @@ class _Judged(NamedTuple):
     """Relative slack on the minimum margin (the step's own tolerance)."""
 
 
+def _stated(
+    value: float | None,
+    limit: float | None,
+    unit: str,
+    sense: Sense,
+    text: str,
+    owns: tuple[str, ...],
+    slack: float = 1e-9,
+) -> _Judged:
+    """A rule whose failure is stated by the step that owns it: its first verdict (the
+    sentence the step already gave) is the message when the requirement is not met."""
+    failure = owns[0] if owns else None
+    return _Judged(value, limit, unit, sense, text, owns=owns, failure=failure, slack=slack)
+
+
 class _Skip(NamedTuple):
     reason: str
 
@@ -260,14 +275,13 @@ def _motor_figure(
         if value is None or needed is None:
             return _Skip(missing)
         owns = tuple(shortfalls(alone(perf)))
-        return _Judged(
+        return _stated(
             value,
             needed,
             unit,
             sense,
             text(value, needed),
-            owns=owns,
-            failure=owns[0] if owns else None,
+            owns,
             slack=1e-3,  # shortfalls' 0.1 % for the integration grids
         )
 
@@ -362,15 +376,14 @@ def _max_speed(ctx: _Context, _: float | None) -> _Outcome:
     i = int(np.argmax(speed))
     top, limit = float(speed[i]) / RPM, choice.motor.max_speed / RPM
     owns = ctx.violations("motor_speed")
-    return _Judged(
+    return _stated(
         top,
         limit,
         "rpm",
         "at most",
         f"the motor turns at up to {_fmt(top, 5)} rpm on {c.cycle.name} "
         f"({_when(float(tr.time[0][i]))}); its maximum is {_fmt(limit, 5)} rpm",
-        owns=owns,
-        failure=owns[0] if owns else None,
+        owns,
         slack=SPEED_TOLERANCE,
     )
 
@@ -381,14 +394,13 @@ def _rms_torque(ctx: _Context, _: float | None) -> _Outcome:
         return c
     rms, rated = float(c.result.rms_torque[0]), float(c.result.rated_torque[0])
     owns = ctx.violations("rms_torque")
-    return _Judged(
+    return _stated(
         rms,
         rated,
         "N m",
         "at most",
         f"RMS torque {_fmt(rms)} N m over {c.cycle.name}; continuous rating {_fmt(rated)} N m",
-        owns=owns,
-        failure=owns[0] if owns else None,
+        owns,
     )
 
 
@@ -609,14 +621,13 @@ def _range(ctx: _Context, _: float | None) -> _Outcome:
             f"no range on {c.cycle.name}: the pack holds no usable energy or the cycle draws none",
             owns=owns,
         )
-    return _Judged(
+    return _stated(
         c.range / 1000,
         need / 1000,
         "km",
         "at least",
         f"{_fmt(c.range / 1000)} km on {c.cycle.name}; {_fmt(need / 1000)} km required",
-        owns=owns,
-        failure=owns[0] if owns else None,
+        owns,
     )
 
 
@@ -634,15 +645,14 @@ def _soc(ctx: _Context, _: float | None) -> _Outcome:
     i = int(finite[np.argmin(soc[finite])])
     lowest, floor = float(soc[i]) * 100, c.soc_low * 100
     owns = ctx.violations("soc")
-    return _Judged(
+    return _stated(
         lowest,
         floor,
         "%",
         "at least",
         f"one {c.cycle.name} from full leaves {_fmt(lowest, 3)} % state of charge at its lowest; "
         f"the usable range ends at {_fmt(floor, 3)} %",
-        owns=owns,
-        failure=owns[0] if owns else None,
+        owns,
     )
 
 
