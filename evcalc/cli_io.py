@@ -113,15 +113,14 @@ def plot_format(path: Path, option: str = "--plot") -> str:
         ) from None
     given = f'{option}: given "{path}"'
     kinds = dict(FigureCanvasBase.get_supported_filetypes())
-    if not _tex_system():  # PGF is written through a LaTeX installation
+    tex = _missing_tex_system()  # PGF is written through a LaTeX installation
+    if tex is not None:
         kinds.pop("pgf", None)
     kind = path.suffix.lstrip(".").lower() or "png"
-    if kind == "pgf" and kind not in kinds:
-        from matplotlib import rcParams
-
+    if kind == "pgf" and tex is not None:
         raise UsageError(
-            f"{given}: PGF is written through LaTeX, and {rcParams['pgf.texsystem']} is not "
-            "installed; expected another format (.pdf, .svg, .png)"
+            f"{given}: PGF is written through LaTeX, and {tex} is not installed; expected "
+            "another format (.pdf, .svg, .png)"
         )
     if kind not in kinds:
         raise UsageError(
@@ -165,10 +164,11 @@ def save_plot(figure: Figure, path: Path, kind: str, option: str = "--plot") -> 
         plt.close(figure)
 
 
-def _tex_system() -> bool:
-    """Whether the LaTeX program matplotlib writes PGF with is installed."""
+def _missing_tex_system() -> str | None:
+    """The LaTeX program matplotlib writes PGF with, when it is not installed; else None."""
     import shutil
 
     from matplotlib import rcParams
 
-    return shutil.which(str(rcParams["pgf.texsystem"])) is not None
+    program = str(rcParams["pgf.texsystem"])
+    return None if shutil.which(program) else program
