@@ -472,12 +472,63 @@ def _options(
     them, and the proof."""
 
 
+def run() -> None:
+    """The ``evcalc`` console script: :func:`main`, then the process ends without the
+    interpreter's teardown when that teardown would only free memory."""
+    import gc
+    import sys
+
+    # Every command but a sweep ends within a second or so, and the reference cycles it
+    # leaves are a few hundred kB, while the cyclic collector's passes over the objects of
+    # the imports and the built models cost several per cent of `evcalc size`. A sweep can
+    # run for hours: it keeps the collector.
+    if sys.argv[1:2] != ["sweep"]:
+        gc.disable()
+    try:
+        main()
+    except SystemExit as done:
+        _end_now(done.code)
+        raise
+    _end_now(0)
+
+
+def _end_now(code: object) -> None:
+    """End the process at once with exit status ``code``, unless the interpreter's teardown
+    has work to do besides freeing memory.
+
+    Tearing down numpy, pydantic and the built models takes longer than many a command's own
+    work (about 90 ms of ``evcalc size`` on a 2-core machine, where the baseline of DESIGN.md's
+    budget spends 45 ms on its own), and a short-lived process need not free its memory. The
+    teardown runs as usual when it has something to do: an exit function (logging, Dask, a
+    temporary folder's clean-up, a coverage run), another thread still running, an exit status
+    that is not a number, or a stream that cannot be flushed (a closed pipe).
+    """
+    import atexit
+    import sys
+    import threading
+
+    status = 0 if code is None else code
+    if not isinstance(status, int) or atexit._ncallbacks() or threading.active_count() > 1:
+        return
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except (OSError, ValueError):
+        return
+    os._exit(status)
+
+
 def main() -> None:
-    """Console-script entry point."""
+    """Run the command line (in process; the console script is :func:`run`)."""
     # evcalc uses no pydantic plugins; looking for them scans every installed package's
     # metadata on each start (tens of milliseconds of a few-hundred-millisecond budget)
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     _skip_plugin_discovery()
+    # evcalc's arrays are small (a chunk of designs by a cycle's steps): BLAS threads would
+    # only cost start-up, where OpenBLAS starts one per core and they spin beside the main
+    # thread (a hundred milliseconds of CPU on two cores). A user's own setting is kept.
+    for threads in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(threads, "1")
     # shell completion costs start-up time on every run, so it is switched on only when a
     # shell asks for completions or the user installs them (README, "Set up")
     import sys
