@@ -3,15 +3,17 @@
 This module and the catalogue and cycle loaders are the only places where user units become
 SI. Every quantity field accepts a plain number in the field's SI unit or a string with units
 ("40 km/h"); after validation every quantity is an SI float.
-"""
 
-from __future__ import annotations
+Annotations are evaluated as written (no ``from __future__ import annotations``): pydantic
+would otherwise evaluate every field's annotation string when it builds the models, a few
+milliseconds of each start.
+"""
 
 import difflib
 import math
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Self
 
 from pydantic import (
     BaseModel,
@@ -193,7 +195,7 @@ class TrapezoidCycle(_Model):
     step: Annotated[float, Q("time", gt=0)] = Field(default=1.0, description="sampling interval")
 
     @model_validator(mode="after")
-    def _one_cruise(self) -> TrapezoidCycle:
+    def _one_cruise(self) -> Self:
         if self.cruise_distance is not None and self.cruise_time is not None:
             raise ValueError("expected cruise_distance or cruise_time, not both")
         return self
@@ -435,7 +437,7 @@ class _RulesBase(_Model):
         return out
 
     @model_validator(mode="after")
-    def _one_acceleration_margin(self) -> _RulesBase:
+    def _one_acceleration_margin(self) -> Self:
         old = getattr(self, "min_acceleration_margin", None)
         if old is not None and self.setting("stability.acceleration", alias=False) is not None:
             raise ValueError(

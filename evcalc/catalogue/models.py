@@ -6,9 +6,10 @@ field accepts a plain number in its SI unit or a string with units (``"8.66 N m"
 in coulombs). Checks that involve two keys are made on the later key, so that an error names
 it (``peak_torque``: below ``rated_torque``). The methods of :class:`MotorEntry` only call
 :mod:`evcalc.physics.motor`.
-"""
 
-from __future__ import annotations
+Annotations are evaluated as written (no ``from __future__ import annotations``), which spares
+pydantic evaluating every field's annotation string when it builds the models.
+"""
 
 import difflib
 import functools
@@ -481,6 +482,10 @@ class OcvTable(_Model):
         return _check_grid(value, "voltages (an open-circuit voltage rises with charge)")
 
 
+OcvKey = tuple[str, float, float, tuple[float, ...], tuple[float, ...]]
+"""Chemistry, voltage_min, voltage_max and the ``ocv`` table's SOC and voltage points."""
+
+
 class CellEntry(_Model):
     """A battery cell from a datasheet. Quantities are SI floats (capacity in coulombs)."""
 
@@ -659,10 +664,6 @@ class CellEntry(_Model):
             ``voltage_max``. [J]
         """
         return self.capacity * _energy_per_charge(self.ocv_key(), cutoff_voltage)
-
-
-OcvKey = tuple[str, float, float, tuple[float, ...], tuple[float, ...]]
-"""Chemistry, voltage_min, voltage_max and the ``ocv`` table's SOC and voltage points."""
 
 
 @functools.lru_cache(maxsize=1024)
