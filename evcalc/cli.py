@@ -500,21 +500,36 @@ def _end_now(code: object) -> None:
     work (about 90 ms of ``evcalc size`` on a 2-core machine, where the baseline of DESIGN.md's
     budget spends 45 ms on its own), and a short-lived process need not free its memory. The
     teardown runs as usual when it has something to do: an exit function (logging, Dask, a
-    temporary folder's clean-up, a coverage run), another thread still running, an exit status
-    that is not a number, or a stream that cannot be flushed (a closed pipe).
+    temporary folder's clean-up, a coverage run), another Python thread still running, or an
+    exit status that is not a number. Output that cannot be flushed (a full disk, a reader
+    gone) ends with status 120, as a normal exit's does, with the reason unless the pipe's
+    reader left.
     """
     import atexit
+    import errno
     import sys
     import threading
 
     status = 0 if code is None else code
-    if not isinstance(status, int) or atexit._ncallbacks() or threading.active_count() > 1:
+    pending = getattr(atexit, "_ncallbacks", None)  # CPython's; elsewhere, the teardown runs
+    if not isinstance(status, int) or pending is None or pending() or threading.active_count() > 1:
         return
-    try:
-        sys.stdout.flush()
-        sys.stderr.flush()
-    except (OSError, ValueError):
-        return
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if stream is None or stream.closed:  # closed by the caller (>&-): nothing to flush
+                continue
+            stream.flush()
+        except OSError as exc:
+            # the buffered text is lost, as in a normal exit's flush; say so as it does
+            if stream is sys.stdout and exc.errno != errno.EPIPE:
+                reason = f"evcalc: error: standard output: cannot write: {exc.strerror}\n"
+                try:
+                    os.write(2, reason.encode())
+                except OSError:
+                    pass
+            status = 120
+        except Exception:  # a stand-in stream that is not a file: the teardown deals with it
+            return
     os._exit(status)
 
 

@@ -137,3 +137,49 @@ def test_blas_runs_one_thread_unless_the_user_says_otherwise() -> None:
     plain = {k: v for k, v in ENV.items() if not k.endswith("_NUM_THREADS")}
     assert _in_run(["size", CITY], probe, plain) == "1 1"
     assert _in_run(["size", CITY], probe, {**plain, "OPENBLAS_NUM_THREADS": "4"}) == "4 1"
+
+
+def _both(argv: list[str], **how: object) -> tuple[subprocess.CompletedProcess[str], ...]:
+    """``argv`` run by the console script and by ``python -m evcalc`` (a normal exit)."""
+    script = str(Path(sys.executable).with_name("evcalc"))
+    return tuple(
+        subprocess.run([*lead, *argv], text=True, env=ENV, **how)  # type: ignore[call-overload]
+        for lead in ([script], [sys.executable, "-m", "evcalc"])
+    )
+
+
+@pytest.mark.parametrize("closed", [1, 2], ids=["stdout", "stderr"])
+@pytest.mark.parametrize(
+    ("argv", "status"),
+    [(["--version"], 0), (["size", "{bad}"], 2), (["init", "--force", "{new}"], 0)],
+    ids=["version", "bad-spec", "init"],
+)
+def test_a_stream_closed_by_the_caller_changes_no_exit_status(
+    tmp_path: Path, closed: int, argv: list[str], status: int
+) -> None:
+    args = [a.format(bad=_bad_spec(tmp_path), new=tmp_path / "new.toml") for a in argv]
+    fast, normal = _both(args, preexec_fn=lambda: os.close(closed), capture_output=False)
+    assert fast.returncode == normal.returncode == status
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full")
+def test_output_that_cannot_be_written_ends_with_status_120_and_says_why() -> None:
+    # `evcalc cycles` prints about 5 kB: more than the stream's buffer holds, less than it
+    # writes through at once, so that the failing write is the flush at the end
+    with open("/dev/full", "w") as full:
+        fast, normal = _both(["cycles"], stdout=full, stderr=subprocess.PIPE)
+    assert fast.returncode == normal.returncode == 120
+    assert "No space left on device" in fast.stderr
+
+
+def test_a_reader_gone_before_the_output_ends_with_status_120_and_no_message() -> None:
+    statuses = []
+    for lead in ([str(Path(sys.executable).with_name("evcalc"))], [sys.executable, "-m", "evcalc"]):
+        read, write = os.pipe()
+        os.close(read)  # the reader is gone before evcalc writes
+        done = subprocess.run([*lead, "cycles"], stdout=write, stderr=subprocess.PIPE, env=ENV)
+        os.close(write)
+        statuses.append(done.returncode)
+        if lead[0] != sys.executable:
+            assert done.stderr == b""  # a normal exit prints "Exception ignored ... BrokenPipe"
+    assert statuses == [120, 120]
