@@ -183,3 +183,37 @@ def test_a_reader_gone_before_the_output_ends_with_status_120_and_no_message() -
         if lead[0] != sys.executable:
             assert done.stderr == b""  # a normal exit prints "Exception ignored ... BrokenPipe"
     assert statuses == [120, 120]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["size", CITY, "-o", "{out}/report.txt"],
+        ["cycle", CITY, "--trace", "{out}/trace.csv", "--json", "-o", "{out}/cycle.json"],
+        ["check", CITY, "--format", "junit", "-o", "{out}/check.xml"],
+        [
+            "sweep",
+            CITY,
+            "--vary",
+            "battery.parallel=20:40:5",
+            "--workers",
+            "1",
+            "-o",
+            "{out}/s.csv",
+        ],
+        ["init", "--layout", "two-wheeler", "{out}/bike.toml"],
+    ],
+    ids=["size", "cycle", "check", "sweep", "init"],
+)
+def test_files_written_are_those_of_a_normal_exit(tmp_path: Path, argv: list[str]) -> None:
+    """A file left to the teardown to flush or close would be cut short by the fast exit."""
+    written = []
+    for lead in ([str(Path(sys.executable).with_name("evcalc"))], [sys.executable, "-m", "evcalc"]):
+        out = tmp_path / str(len(written))
+        out.mkdir()
+        args = [a.format(out=out) for a in argv]
+        done = subprocess.run([*lead, *args], capture_output=True, text=True, env=ENV)
+        assert done.returncode == 0, done.stderr
+        written.append({p.name: p.read_bytes() for p in sorted(out.iterdir())})
+    assert written[0] == written[1]
+    assert written[0] and all(len(data) > 100 for data in written[0].values())
