@@ -86,29 +86,6 @@ def main() -> int:
             args.repeats,
         ),
     ]
-    base = "import numpy, pydantic, typer, rich.console"
-    # what `evcalc size` cannot avoid beyond the baseline: pydantic's model machinery, which
-    # `import pydantic` leaves unloaded, and building evcalc's spec and catalogue models with
-    # it (as the command line does: plugins disabled, their discovery skipped)
-    floor = (
-        "import os; os.environ['PYDANTIC_DISABLE_PLUGINS'] = '__all__'; "
-        "from evcalc.cli import _skip_plugin_discovery; _skip_plugin_discovery(); "
-        "import evcalc.spec, evcalc.catalogue.models"
-    )
-    plain, machinery, models = medians(
-        [
-            [PY, "-c", base],
-            [PY, "-c", base + "; from pydantic import BaseModel"],
-            [PY, "-c", base + "; " + floor],
-        ],
-        args.repeats,
-    )
-    print(
-        f"  (of the size budget: pydantic's model machinery adds {(machinery - plain) * 1000:.0f}"
-        f" ms = {machinery / plain:.2f} x the baseline; with evcalc's spec and catalogue "
-        f"models built, {(models - plain) * 1000:.0f} ms = {models / plain:.2f} x, before "
-        "any spec is read)"
-    )
     results += cycle_budgets(args.designs)
     results += sweep_budgets(args.designs)
     return 0 if all(results) else 1
