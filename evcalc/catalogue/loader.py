@@ -13,7 +13,6 @@ import functools
 import hashlib
 import os
 import pickle
-import tempfile
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any, NamedTuple, get_args
@@ -261,6 +260,8 @@ and each change of the catalogue or its code writes a new file."""
 def _write_cache(path: Path, catalogue: Catalogue) -> None:
     """Write the cache atomically, then remove all but the newest few cache files; a
     read-only home only costs the speed-up."""
+    import tempfile  # here: only a cold cache is written
+
     tmp = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)

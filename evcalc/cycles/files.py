@@ -23,7 +23,6 @@ of the file from 1, the header included.
 
 from __future__ import annotations
 
-import csv
 import difflib
 import math
 from pathlib import Path
@@ -155,6 +154,8 @@ def load_cycle_csv(path: str | Path, *, file: str | None = None, key: str | None
 
 def _rows(text: str) -> list[tuple[int, list[str]]]:
     """The non-blank, non-comment rows of a CSV text, each with its line number (from 1)."""
+    import csv  # here: a built-in cycle is read without it
+
     rows: list[tuple[int, list[str]]] = []
     reader = csv.reader(text.splitlines())
     for fields in reader:

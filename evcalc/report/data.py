@@ -6,7 +6,6 @@ numbers. Non-finite numbers become ``null``.
 
 from __future__ import annotations
 
-import json
 import math
 from typing import Any
 
@@ -347,4 +346,6 @@ def design_dict(design: Design, parts: tuple[str, ...] = ("mass", "demand")) -> 
 
 def to_json(data: object) -> str:
     """Deterministic JSON text (stable key order, no NaN or Infinity)."""
+    import json  # here: the text report, which also uses this module, needs no JSON
+
     return json.dumps(data, indent=2, allow_nan=False) + "\n"

@@ -9,14 +9,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from evcalc import __version__
-from evcalc.check import Outcome
 from evcalc.errors import InputError
 from evcalc.report.sheet import Printer, Sheet, esc, fmt
 from evcalc.rule_set import rule
 from evcalc.sizing.rules import RuleReport, RuleResult
+
+if TYPE_CHECKING:  # evcalc.check is not needed by the size report
+    from evcalc.check import Outcome
 
 FORMATS = ("text", "json", "junit", "github", "markdown")
 
