@@ -1,6 +1,8 @@
 """Benchmark the performance budgets of the design (README, "Benchmark"), as ratios against
 baselines measured in the same run (medians of interleaved repeats, since the machines are
-noisy).
+noisy). The budgets in absolute figures (one design in milliseconds, the batch in designs per
+second) take the fastest of repeated runs, as Python's timeit advises, and print the median
+beside it.
 
 Usage: python bench/bench.py [--repeats N]
 """
@@ -112,13 +114,15 @@ def cycle_budgets(designs: int) -> list[bool]:
     print(
         f"{'cycle check, one design, UDDS':<34} {ms:7.3f} ms ({one['steps']:.0f} steps)"
         f"{'':19}ratio {ms / 0.3:4.2f} of 0.3 ms {'ok' if ok_one else 'OVER'}"
-        f"  (FASTSim 3.1.0: about 60 ms here)"
+        f"  (fastest burst; median {one['median_ms']:.3f} ms; FASTSim 3.1.0: about 60 ms here)"
     )
-    rate = in_process("batch", str(designs))["designs_per_s"]
+    batch = in_process("batch", str(designs))
+    rate = batch["designs_per_s"]
     ok_rate = rate >= 10_000
     print(
         f"{'batch cycle check, WLTC 3b':<34} {rate:9,.0f} designs/s{'':17}ratio "
         f"{rate / 10_000:4.2f} of 10,000/s {'ok' if ok_rate else 'UNDER'}"
+        f"  (fastest of 3; median {batch['median_per_s']:,.0f}/s)"
     )
     mem = in_process("memory", "100000")
     ok_mem = mem["peak_mb"] <= 1024

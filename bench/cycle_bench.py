@@ -29,7 +29,8 @@ def _city_car() -> tuple[object, object]:
 
 
 def one() -> dict[str, float]:
-    """One design (the city car as sized) on UDDS: the median of many checks. [ms]"""
+    """One design (the city car as sized) on UDDS: 15 bursts of 200 checks, the fastest burst
+    (as Python's timeit advises: slower ones measure other processes) and the median. [ms]"""
     from evcalc.catalogue.arrays import cell_arrays, motor_arrays
     from evcalc.cycles import builtin_cycle
     from evcalc.physics.cycle import steps
@@ -57,7 +58,11 @@ def one() -> dict[str, float]:
         for _ in range(200):
             check_batch(st, designs, motors, packs, cells)
         runs.append((time.perf_counter() - start) / 200)
-    return {"one_design_udds_ms": statistics.median(runs) * 1000, "steps": len(st.dt)}
+    return {
+        "one_design_udds_ms": min(runs) * 1000,
+        "median_ms": statistics.median(runs) * 1000,
+        "steps": len(st.dt),
+    }
 
 
 def _mixed(n: int) -> tuple[object, ...]:
@@ -117,8 +122,8 @@ def _mixed(n: int) -> tuple[object, ...]:
 
 
 def batch(n: int) -> dict[str, float]:
-    """Designs per second on WLTC 3b, mixed motors, ratios and packs (median of 3), and the
-    share of them without any violation."""
+    """Designs per second on WLTC 3b, mixed motors, ratios and packs (the fastest of 3 runs,
+    as for :func:`one`, and their median), and the share of them without any violation."""
     from evcalc.sizing.cycle_batch import check_batch
 
     st, designs, motors, packs, cells = _mixed(n)
@@ -128,7 +133,8 @@ def batch(n: int) -> dict[str, float]:
         result = check_batch(st, designs, motors, packs, cells)  # type: ignore[arg-type]
         runs.append(time.perf_counter() - start)
     return {
-        "designs_per_s": n / statistics.median(runs),
+        "designs_per_s": n / min(runs),
+        "median_per_s": n / statistics.median(runs),
         "designs": n,
         "feasible_share": float(np.mean(result.feasible)),
     }
