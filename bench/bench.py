@@ -136,19 +136,21 @@ def cycle_budgets(designs: int) -> list[bool]:
 
 def sweep_budgets(designs: int) -> list[bool]:
     """DESIGN.md section 7's sweep budgets: a sweep over batchable keys at the batch check's
-    rate (both measured on the same designs, alternately, three times each: medians), and
-    100,000 designs within 1 GB; the rate of a sweep over motors and cells beside them."""
+    rate (both measured on the same designs, one right after the other, five times: the
+    median of the five ratios, so that a slow spell of the machine slows both sides of a
+    ratio), and 100,000 designs within 1 GB; the rate of a sweep over motors and cells
+    beside them."""
     sweep_rates, check_rates = [], []
-    for _ in range(3):
+    for _ in range(5):
         sweep_rates.append(in_process("sweep-batch", str(designs))["designs_per_s"])
         check_rates.append(in_process("sweep-check", str(designs))["designs_per_s"])
     sweep, check = statistics.median(sweep_rates), statistics.median(check_rates)
-    ratio = sweep / check
+    ratio = statistics.median(s / c for s, c in zip(sweep_rates, check_rates, strict=True))
     ok_rate = ratio >= 0.75
     print(
         f"{'sweep: payload x ratio x M x N':<34} {sweep:9,.0f} designs/s vs {check:,.0f}/s for "
-        f"the batch check alone on the same designs: ratio {ratio:4.2f} (budget: the batch "
-        f"check's rate, >= 0.75) {'ok' if ok_rate else 'UNDER'}"
+        f"the batch check alone on the same designs: ratio {ratio:4.2f} (median of 5 paired "
+        f"runs; budget: the batch check's rate, >= 0.75) {'ok' if ok_rate else 'UNDER'}"
     )
     mem = in_process("sweep-memory", "100000")
     ok_mem = mem["peak_mb"] <= 1024
