@@ -14,6 +14,8 @@ import pytest
 from tests.conftest import ROOT
 
 CITY = str(ROOT / "specs" / "city-car.toml")
+SCRIPT = str(Path(sys.executable).with_name("evcalc"))  # the console script: evcalc.cli:run
+LEADS = ([SCRIPT], [sys.executable, "-m", "evcalc"])  # it, and a normal exit to compare with
 # streams buffered, as a user's are (PYTHONUNBUFFERED would hide a missing flush)
 ENV = {
     **{k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"},
@@ -52,8 +54,7 @@ def test_the_console_script_prints_and_exits_as_a_normal_exit_does(
     tmp_path: Path, args: object, status: int
 ) -> None:
     argv = args(tmp_path)  # type: ignore[operator]
-    script = str(Path(sys.executable).with_name("evcalc"))
-    fast = subprocess.run([script, *argv], capture_output=True, text=True, env=ENV)
+    fast = subprocess.run([SCRIPT, *argv], capture_output=True, text=True, env=ENV)
     normal = subprocess.run(
         [sys.executable, "-m", "evcalc", *argv], capture_output=True, text=True, env=ENV
     )
@@ -141,10 +142,9 @@ def test_blas_runs_one_thread_unless_the_user_says_otherwise() -> None:
 
 def _both(argv: list[str], **how: object) -> tuple[subprocess.CompletedProcess[str], ...]:
     """``argv`` run by the console script and by ``python -m evcalc`` (a normal exit)."""
-    script = str(Path(sys.executable).with_name("evcalc"))
     return tuple(
         subprocess.run([*lead, *argv], text=True, env=ENV, **how)  # type: ignore[call-overload]
-        for lead in ([script], [sys.executable, "-m", "evcalc"])
+        for lead in LEADS
     )
 
 
@@ -174,13 +174,13 @@ def test_output_that_cannot_be_written_ends_with_status_120_and_says_why() -> No
 
 def test_a_reader_gone_before_the_output_ends_with_status_120_and_no_message() -> None:
     statuses = []
-    for lead in ([str(Path(sys.executable).with_name("evcalc"))], [sys.executable, "-m", "evcalc"]):
+    for lead in LEADS:
         read, write = os.pipe()
         os.close(read)  # the reader is gone before evcalc writes
         done = subprocess.run([*lead, "cycles"], stdout=write, stderr=subprocess.PIPE, env=ENV)
         os.close(write)
         statuses.append(done.returncode)
-        if lead[0] != sys.executable:
+        if lead[0] == SCRIPT:
             assert done.stderr == b""  # a normal exit prints "Exception ignored ... BrokenPipe"
     assert statuses == [120, 120]
 
@@ -208,7 +208,7 @@ def test_a_reader_gone_before_the_output_ends_with_status_120_and_no_message() -
 def test_files_written_are_those_of_a_normal_exit(tmp_path: Path, argv: list[str]) -> None:
     """A file left to the teardown to flush or close would be cut short by the fast exit."""
     written = []
-    for lead in ([str(Path(sys.executable).with_name("evcalc"))], [sys.executable, "-m", "evcalc"]):
+    for lead in LEADS:
         out = tmp_path / str(len(written))
         out.mkdir()
         args = [a.format(out=out) for a in argv]
