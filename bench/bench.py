@@ -135,7 +135,7 @@ def cycle_budgets(designs: int) -> list[bool]:
 
 
 def sweep_budgets(designs: int) -> list[bool]:
-    """DESIGN.md section 7's sweep budgets: a sweep over batchable keys at the batch check's
+    """The sweep budgets (README, "Benchmark"): a sweep over batchable keys at the batch check's
     rate (both measured on the same designs, one right after the other, five times: the
     median of the five ratios, so that a slow spell of the machine slows both sides of a
     ratio), and 100,000 designs within 1 GB; the rate of a sweep over motors and cells

@@ -497,13 +497,13 @@ def _end_now(code: object) -> None:
     has work to do besides freeing memory.
 
     Tearing down numpy, pydantic and the built models takes longer than many a command's own
-    work (about 90 ms of ``evcalc size`` on a 2-core machine, where the baseline of DESIGN.md's
-    budget spends 45 ms on its own), and a short-lived process need not free its memory. The
-    teardown runs as usual when it has something to do: an exit function (logging, Dask, a
-    temporary folder's clean-up, a coverage run), another Python thread still running, or an
-    exit status that is not a number. Output that cannot be flushed (a full disk, a reader
-    gone) ends with status 120, as a normal exit's does, with the reason unless the pipe's
-    reader left.
+    work (about 90 ms of ``evcalc size`` on a 2-core machine, where the baseline of its start-up
+    budget, README "Benchmark", spends 45 ms on its own), and a short-lived process need not
+    free its memory. The teardown runs as usual when it has something to do: an exit function
+    (logging, Dask, a temporary folder's clean-up, a coverage run), another Python thread still
+    running, or an exit status that is not a number. Output that cannot be flushed (a full
+    disk, a reader gone) ends with status 120, as a normal exit's does, with the reason unless
+    the pipe's reader left.
     """
     import atexit
     import errno
