@@ -22,7 +22,7 @@ import types
 from collections.abc import Mapping
 from pathlib import Path
 
-__all__ = ["KeyLines", "key_lines", "spec_key_lines"]
+__all__ = ["KeyLines", "key_lines", "key_parts", "spec_key_lines"]
 
 _BARE = frozenset("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-")
 
@@ -70,6 +70,14 @@ def key_lines(text: str) -> KeyLines:
     scanner = _Scanner(text.removeprefix("\ufeff"))
     scanner.document()
     return KeyLines(scanner.found)
+
+
+def key_parts(text: str) -> tuple[str, ...] | None:
+    """The parts of one (dotted) key as TOML reads them (``a . "b c"`` -> ``("a", "b c")``),
+    or None when ``text`` is not a key."""
+    scanner = _Scanner(text.strip())
+    parts = scanner.key()
+    return None if parts is None or scanner.peek() else tuple(parts)
 
 
 class _Scanner:

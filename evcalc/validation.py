@@ -303,26 +303,6 @@ def _tuple_key(message: str) -> tuple[tuple[str, ...], str] | None:
     return tuple(str(p) for p in parts), message[: found.start()] + "{}" + message[found.end() :]
 
 
-def _header_parts(header: str) -> tuple[str, ...]:
-    """The key parts of a table header as written (``a . "b c"`` -> ``("a", "b c")``)."""
-    parts: list[str] = []
-    current, quote = "", ""
-    for char in header.strip("[] \t"):
-        if quote:
-            if char == quote:
-                quote = ""
-            else:
-                current += char
-        elif char in "\"'":
-            quote = char
-        elif char == ".":
-            parts.append(current.strip())
-            current = ""
-        elif not char.isspace():
-            current += char
-    return (*parts, current.strip())
-
-
 def _dotted_part(part: str) -> str:
     return part if re.fullmatch(r"[A-Za-z0-9_-]+", part) else f'"{part}"'
 
@@ -337,7 +317,9 @@ def _syntax_what(what: str, line_key: str | None, headers: list[str]) -> tuple[s
         parts, shape = named
         key = ".".join(_dotted_part(p) for p in parts)
         if shape == "Cannot declare {} twice":
-            same = [h for h in headers if _header_parts(h) == parts]
+            from evcalc.toml_lines import key_parts
+
+            same = [h for h in headers if key_parts(h.strip("[]")) == parts]
             if same and same[-1].startswith("[["):
                 return f"[{key}] declares a table where [[{key}]] began an array of tables", key
             if same:
