@@ -676,9 +676,9 @@ def _ocv(cells: CellArrays, c: NDArray[np.intp], soc: Array) -> Array:
     top = OCV_GRID - 1
     pos = np.minimum(np.maximum(soc, 0.0), 1.0) * top + 0.5
     if soc.ndim == 1:
-        return cells.ocv[c, pos.astype(np.intp)]
+        return np.asarray(cells.ocv[c, pos.astype(np.intp)], dtype=np.float64)
     index = pos.astype(np.intp) + (c * OCV_GRID)[:, None]
-    return cells.ocv.ravel().take(index)
+    return np.asarray(cells.ocv.ravel().take(index), dtype=np.float64)
 
 
 def _power_at(
