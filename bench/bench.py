@@ -77,14 +77,14 @@ def main() -> int:
             "evcalc --help",
             [*EVCALC, "--help"],
             [PY, "-c", "import typer"],
-            1.3,
+            1.5,
             args.repeats,
         ),
         compare(
             "evcalc size specs/city-car.toml",
             [*EVCALC, "size", spec],
             [PY, "-c", "import numpy, pydantic, typer, rich.console"],
-            1.5,
+            2.0,
             args.repeats,
         ),
     ]

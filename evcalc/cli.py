@@ -11,8 +11,6 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 if TYPE_CHECKING:
-    from typer.models import CommandInfo, TyperInfo
-
     from evcalc.pipeline import Design
 
 app = typer.Typer(
@@ -21,7 +19,7 @@ app = typer.Typer(
     "meets them, and the proof.",
     rich_markup_mode=None,
     pretty_exceptions_enable=False,
-    add_completion=False,
+    add_completion=True,
     no_args_is_help=True,
 )
 
@@ -472,164 +470,14 @@ def _options(
     them, and the proof."""
 
 
-def run() -> None:
-    """The ``evcalc`` console script: :func:`main`, then the process ends without the
-    interpreter's teardown when that teardown would only free memory."""
-    import gc
-    import sys
-
-    # Every command but a sweep ends within a second or so, and the reference cycles it
-    # leaves are a few hundred kB, while the cyclic collector's passes over the objects of
-    # the imports and the built models cost several per cent of `evcalc size`. A sweep can
-    # run for hours: it keeps the collector.
-    if sys.argv[1:2] != ["sweep"]:
-        gc.disable()
-    try:
-        main()
-    except SystemExit as done:
-        _end_now(done.code)
-        raise
-    _end_now(0)
-
-
-def _end_now(code: object) -> None:
-    """End the process at once with exit status ``code``, unless the interpreter's teardown
-    has work to do besides freeing memory.
-
-    Tearing down numpy, pydantic and the built models takes longer than many a command's own
-    work (about 90 ms of ``evcalc size`` on a 2-core machine, where the baseline of its start-up
-    budget, README "Benchmark", spends 45 ms on its own), and a short-lived process need not
-    free its memory. The teardown runs as usual when it has something to do: an exit function
-    (logging, Dask, a temporary folder's clean-up, a coverage run), another Python thread still
-    running, or an exit status that is not a number. Output that cannot be flushed (a full
-    disk, a reader gone) ends with status 120, as a normal exit's does, with the reason unless
-    the pipe's reader left.
-    """
-    import atexit
-    import errno
-    import sys
-    import threading
-
-    status = 0 if code is None else code
-    pending = getattr(atexit, "_ncallbacks", None)  # CPython's; elsewhere, the teardown runs
-    if not isinstance(status, int) or pending is None or pending() or threading.active_count() > 1:
-        return
-    for stream in (sys.stdout, sys.stderr):
-        try:
-            if stream is None or stream.closed:  # closed by the caller (>&-): nothing to flush
-                continue
-            stream.flush()
-        except OSError as exc:
-            # the buffered text is lost, as in a normal exit's flush; say so as it does
-            if stream is sys.stdout and exc.errno != errno.EPIPE:
-                reason = f"evcalc: error: standard output: cannot write: {exc.strerror}\n"
-                try:
-                    os.write(2, reason.encode())
-                except OSError:
-                    pass
-            status = 120
-        except Exception:  # a stand-in stream that is not a file: the teardown deals with it
-            return
-    os._exit(status)
-
-
 def main() -> None:
-    """Run the command line (in process; the console script is :func:`run`)."""
-    # evcalc uses no pydantic plugins; looking for them scans every installed package's
-    # metadata on each start (tens of milliseconds of a few-hundred-millisecond budget)
+    """Run the command line (the ``evcalc`` console script and ``python -m evcalc``)."""
+    # evcalc uses no pydantic plugins; pydantic's documented switch spares it the scan of
+    # every installed package's metadata for them on each start
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
-    _skip_plugin_discovery()
     # evcalc's arrays are small (a chunk of designs by a cycle's steps): BLAS threads would
     # only cost start-up, where OpenBLAS starts one per core and they spin beside the main
-    # thread (a hundred milliseconds of CPU on two cores). A user's own setting is kept.
+    # thread. A user's own setting is kept.
     for threads in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(threads, "1")
-    # shell completion costs start-up time on every run, so it is switched on only when a
-    # shell asks for completions or the user installs them (README, "Set up")
-    import sys
-
-    wants = ("--install-completion", "--show-completion")
-    if "_EVCALC_COMPLETE" in os.environ or any(arg in wants for arg in sys.argv[1:2]):
-        app._add_completion = True
-        app()
-    elif sys.argv[1:] in ([], ["--help"]):
-        _listing()()
-    else:
-        _only(sys.argv[1])()
-
-
-def _only(name: str) -> typer.Typer:
-    """The app with only the command ``name`` when it is one (typer builds a click command for
-    every registered one on each start: a few milliseconds of the start-up budget); else the
-    whole app (help, an unknown command, an option before the command)."""
-    import copy
-
-    for command in app.registered_commands:
-        callback = command.callback
-        if callback is not None and (command.name or callback.__name__) == name:
-            only = copy.copy(app)
-            only.registered_commands, only.registered_groups = [command], []
-            return only
-    for group in app.registered_groups:
-        if group.name == name:
-            only = copy.copy(app)
-            only.registered_commands, only.registered_groups = [], [group]
-            return only
-    return app
-
-
-def _listing() -> typer.Typer:
-    """The app as ``evcalc --help`` lists it: every command's name and help without its
-    options (building the options of all the commands is most of the help's time). A test
-    keeps its help equal to the whole app's."""
-    import copy
-
-    def bare(command: "CommandInfo") -> "CommandInfo":
-        callback = command.callback
-        assert callback is not None
-
-        def stand_in() -> None:  # pragma: no cover - never run: the listing only shows help
-            raise NotImplementedError
-
-        stand_in.__doc__ = callback.__doc__
-        listed = copy.copy(command)
-        listed.name, listed.callback = command.name or callback.__name__, stand_in
-        return listed
-
-    def hollow(group: "TyperInfo") -> "TyperInfo":
-        listed = copy.copy(group)
-        listed.typer_instance = typer.Typer(rich_markup_mode=None)
-        return listed
-
-    listing = copy.copy(app)
-    listing.registered_commands = [bare(c) for c in app.registered_commands]
-    listing.registered_groups = [hollow(g) for g in app.registered_groups]
-    return listing
-
-
-def _skip_plugin_discovery() -> None:
-    """With every pydantic plugin disabled, stand in for pydantic's plugin loader, which
-    imports ``importlib.metadata`` (and with it email, zipfile and csv: 15 ms of start-up) only
-    to find no plugin. Any other name asked of it loads the real module."""
-    import sys
-    import types
-
-    name = "pydantic.plugin._loader"
-    if name in sys.modules or os.environ.get("PYDANTIC_DISABLE_PLUGINS") != "__all__":
-        return
-
-    def get_plugins() -> tuple[()]:
-        return ()
-
-    def real(attribute: str) -> Any:
-        import importlib
-
-        if attribute.startswith("__"):  # the import system's probes (__path__, ...)
-            raise AttributeError(attribute)
-        del sys.modules[name]
-        return getattr(importlib.import_module(name), attribute)
-
-    stand_in = types.ModuleType(name, "evcalc's stand-in: pydantic plugins are disabled")
-    stand_in.get_plugins = get_plugins  # type: ignore[attr-defined]
-    stand_in.__getattr__ = real  # type: ignore[method-assign]
-    sys.modules[name] = stand_in
+    app()
