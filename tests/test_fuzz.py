@@ -48,6 +48,8 @@ from evcalc.cli import app
 from evcalc.cli_io import printable
 from evcalc.units import unit_names
 
+pytestmark = pytest.mark.fuzz  # property-based fuzzing, about 40 s
+
 ROOT = Path(__file__).resolve().parent.parent
 SCALE = float(os.environ.get("EVCALC_FUZZ_SCALE", "1"))
 FOUND: list[str] | None = None

@@ -114,7 +114,10 @@ def test_shell_completion_is_there_when_asked_for() -> None:
         },
     )
     assert done.stdout.split() == ["cycle", "cycles"]
-    shown = subprocess.run([evcalc, "--show-completion", "bash"], capture_output=True, text=True)
+    # typer finds the shell from the parent process: run it from bash, as a user does
+    shown = subprocess.run(
+        ["bash", "-c", f"{evcalc} --show-completion"], capture_output=True, text=True
+    )
     assert "_evcalc_completion" in shown.stdout
 
 

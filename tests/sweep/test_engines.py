@@ -17,6 +17,8 @@ from evcalc.sweep.evaluate import ChunkResult, evaluate_chunk
 from evcalc.sweep.plan import Chunk
 from tests.sweep.helpers import FIXED, invoke, read_rows, write_spec
 
+pytestmark = pytest.mark.slow  # worker pools, Dask and a long sweep interrupted
+
 
 def mixed_sweep(tmp_path: Path, *extra: str) -> tuple[int, str, str]:
     """Batch chunks (ratio x parallel of a fixed design) and pipeline chunks (a motor left
@@ -102,9 +104,9 @@ def test_ctrl_c_stops_worker_processes_and_keeps_the_rows(tmp_path: Path) -> Non
         "sweep",
         str(base),
         "--vary",
-        "battery.parallel=20:20000:1",  # long enough (about 140,000 designs) to be running
-        "--vary",
-        "powertrain.gear_ratio=10:13:0.5",
+        "battery.parallel=20:20000:1",  # long enough (about 1.2 million designs, a minute or
+        "--vary",  # more) to be running whatever the machine's speed
+        "powertrain.gear_ratio=10:13:0.05",
         "--workers",
         "2",
         "-o",
@@ -119,9 +121,9 @@ def test_ctrl_c_stops_worker_processes_and_keeps_the_rows(tmp_path: Path) -> Non
     assert process.returncode == 130, err
     assert "Traceback" not in err
     rows = read_rows(out)
-    assert 2 <= len(rows) < 139_867
+    assert 2 <= len(rows) < 1_218_841
     assert [int(r["design"]) for r in rows] == list(range(len(rows)))
-    assert f"interrupted after {len(rows)} of 139867 designs" in err
+    assert f"interrupted after {len(rows)} of 1218841 designs" in err
     assert os.path.getsize(out) > 0
 
 
