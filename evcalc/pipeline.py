@@ -1,8 +1,9 @@
 """The design pipeline: runs the sizing steps in order and returns one result object.
 
 No maths of its own: each step lives in ``evcalc.sizing``. Later steps read what earlier
-steps produced from the :class:`Design` they fill in. Each step adds its reasons when the
-design is infeasible; a command reports the reasons of the steps it shows.
+steps produced from the :class:`Design` they fill in. Each step adds its findings
+(:mod:`evcalc.findings`); its violations make the design infeasible, and a command reports
+the findings of the steps it shows.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from evcalc.errors import InputError
+from evcalc.findings import Finding, messages, violations
 from evcalc.sizing.closure import next_pack_mass, settled
 from evcalc.sizing.demand import Demand, compute_demand, mass_breakdown
 from evcalc.sizing.stability import (
@@ -25,7 +27,6 @@ from evcalc.sizing.stability import (
     stability_limits,
 )
 from evcalc.spec import Spec
-from evcalc.units import KMH
 
 if TYPE_CHECKING:
     from evcalc.catalogue.loader import Catalogue
@@ -38,7 +39,8 @@ if TYPE_CHECKING:
 
 @dataclass
 class Design:
-    """What the pipeline found for one spec; ``reasons`` explain an infeasible design."""
+    """What the pipeline found for one spec; its violations (``reasons``, their sentences)
+    explain an infeasible design."""
 
     spec: Spec
     spec_file: str
@@ -46,7 +48,7 @@ class Design:
     stability: Stability
     margins: dict[str, Margin]
     steps: tuple[str, ...]
-    reasons_by_step: dict[str, list[str]] = field(default_factory=dict)
+    findings_by_step: dict[str, list[Finding]] = field(default_factory=dict)
     motor: MotorChoice | None = None
     performance: Performance | None = None
     pack: Pack | None = None
@@ -58,12 +60,18 @@ class Design:
     """The design rules judged on the steps that ran (``evcalc check``)."""
 
     @property
+    def findings(self) -> list[Finding]:
+        """The findings of the steps that ran, in step order."""
+        return [f for step in self.steps for f in self.findings_by_step.get(step, [])]
+
+    @property
     def reasons(self) -> list[str]:
-        return [r for step in self.steps for r in self.reasons_by_step.get(step, [])]
+        """The sentences of the violations."""
+        return messages(self.findings)
 
     @property
     def feasible(self) -> bool:
-        return not self.reasons
+        return not violations(self.findings)
 
 
 SIZE_STEPS = ("stability", "demand", "motor", "pack", "cycle")
@@ -118,7 +126,12 @@ def run(
     from evcalc.sizing.rules import evaluate_rules
     from evcalc.toml_lines import spec_key_lines
 
-    design.rules = evaluate_rules(design, spec_key_lines(spec_file))
+    lines = spec_key_lines(spec_file)
+    design.findings_by_step = {
+        step: [f.located(lines.get) for f in found]
+        for step, found in design.findings_by_step.items()
+    }
+    design.rules = evaluate_rules(design, lines)
     return design
 
 
@@ -141,7 +154,7 @@ def _check_on(design: Design, cycle: Cycle) -> None:
         None if pack is None else pack.parallel,
     )
     design.cycle = _driven(design, design.cycle)
-    design.reasons_by_step["cycle"] = design.cycle.reasons
+    design.findings_by_step["cycle"] = design.cycle.findings
 
 
 def _sized(
@@ -165,18 +178,17 @@ def _sized(
             design.closure = inputs
             return design
         step = next_pack_mass(inputs, outputs, design.pack.mass / design.pack.parallel)
-        if isinstance(step, str):
+        if isinstance(step, Finding):
             design.closure = inputs
-            design.reasons_by_step.setdefault("pack", []).append(step)
+            design.findings_by_step.setdefault("pack", []).append(step)
             return design
         inputs.append(step)
         design = _run_once(spec, spec_file, steps, extra_catalogues, step, drive_cycle)
     design.closure = inputs
     if design.pack is not None:
-        design.reasons_by_step.setdefault("pack", []).append(
-            f"mass closure did not settle in {_CLOSURE_ITERATIONS} iterations (pack mass "
-            f"{inputs[-1]:.4g} kg in, {design.pack.mass:.4g} kg out)"
-        )
+        facts = {"iterations": _CLOSURE_ITERATIONS, "mass_out": design.pack.mass}
+        unsettled = Finding("pack.mass-closure-unsettled", inputs[-1], facts=facts)
+        design.findings_by_step.setdefault("pack", []).append(unsettled)
     return design
 
 
@@ -197,8 +209,8 @@ def _run_once(
     )
     margins = requirement_margins(stability, demand, spec)
     design = Design(spec, spec_file, demand, stability, margins, steps, drive_cycle=drive_cycle)
-    design.reasons_by_step["stability"] = infeasibility(margins)
-    design.reasons_by_step["demand"] = _demand_reasons(spec, demand)
+    design.findings_by_step["stability"] = infeasibility(margins, spec.environment.gravity)
+    design.findings_by_step["demand"] = _demand_findings(spec, demand)
     if "motor" in steps:
         from evcalc.catalogue.loader import load_catalogue
 
@@ -212,7 +224,7 @@ def _run_once(
 
 
 def _pack_step(design: Design, catalogue: Catalogue) -> None:
-    from evcalc.sizing.pack import choose_pack
+    from evcalc.sizing.pack import choose_pack, fixed_pack_findings, no_pack
 
     spec = design.spec
     choice = design.motor
@@ -228,15 +240,11 @@ def _pack_step(design: Design, catalogue: Catalogue) -> None:
     if best is None and fixed and packs:
         # a pack the spec fixes is reported with its figures and what it falls short of
         design.pack = packs[0]
-        design.reasons_by_step["pack"] = [
-            f"the {packs[0].series}s{packs[0].parallel}p pack of {packs[0].cell.id}: {reason}"
-            for reason in packs[0].reasons
-        ]
+        design.findings_by_step["pack"] = fixed_pack_findings(packs[0])
     elif best is None:
-        shown = "; ".join(f"{p.cell.id}: {p.reasons[0]}" for p in packs[:3])
-        design.reasons_by_step["pack"] = [f"no cell gives a feasible pack ({shown})"]
+        design.findings_by_step["pack"] = [no_pack(packs)]
     else:
-        design.reasons_by_step["pack"] = []
+        design.findings_by_step["pack"] = list(best.findings)
 
 
 def _cycle_step(design: Design) -> None:
@@ -263,7 +271,7 @@ def _cycle_step(design: Design) -> None:
             choice.cycle,
         )
     design.cycle = _driven(design, design.cycle)
-    design.reasons_by_step["cycle"] = design.cycle.reasons
+    design.findings_by_step["cycle"] = design.cycle.findings
 
 
 def _driven(design: Design, check: CycleCheck) -> CycleCheck:
@@ -288,6 +296,7 @@ def _motor_step(design: Design, catalogue: Catalogue) -> None:
     from evcalc.sizing.motor_select import (
         candidate_motors,
         choose_motor,
+        no_motor,
         performance,
         shortfalls,
         with_motor,
@@ -304,28 +313,16 @@ def _motor_step(design: Design, catalogue: Catalogue) -> None:
     )
     design.motor = choice
     if choice.motor is None or choice.ratio is None:
-        design.reasons_by_step["motor"] = [motor_infeasibility(choice)]
+        design.findings_by_step["motor"] = [no_motor(choice)]
         return
     design.demand = with_motor(spec, design.demand, choice.motor, choice.motor_count, choice.ratio)
     design.performance = perf = performance(choice, spec, design.demand, traction)
-    design.reasons_by_step["motor"] = shortfalls(perf)
+    design.findings_by_step["motor"] = shortfalls(perf)
 
 
-def motor_infeasibility(choice: MotorChoice) -> str:
-    """One sentence on why no motor was chosen, naming the closest candidates."""
-    shown = "; ".join(f"{c.motor.id}: {c.reason}" for c in choice.candidates[:3])
-    return (
-        f"no catalogue motor meets the demand ({len(choice.candidates)} judged; {shown}); "
-        "add a motor with --catalogue, use motor_count > 1, or relax the requirements"
-    )
-
-
-def _demand_reasons(spec: Spec, demand: Demand) -> list[str]:
+def _demand_findings(spec: Spec, demand: Demand) -> list[Finding]:
     acc = demand.points.get("acceleration")
     req = spec.requirements.acceleration
     if acc is None or math.isfinite(acc.wheel_power) or req is None or req.to is None:
         return []
-    return [
-        f"no motor power below 1 GW reaches {req.to / KMH:.0f} km/h in {req.time:g} s: the "
-        "traction-limited launch and the road load leave too little force; relax the requirement"
-    ]
+    return [Finding("demand.acceleration-unreachable", None, req.time, {"to": req.to})]

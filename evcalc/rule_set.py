@@ -56,11 +56,15 @@ class RuleDef(NamedTuple):
     line a report points at."""
     configurable: bool = True
     """False for the design's own verdict, which ``[rules]`` cannot switch off."""
+    findings: tuple[str, ...] = ()
+    """The finding codes (:mod:`evcalc.findings`) the rule owns: when it fails, they are
+    accounted for, and its message is the first one's sentence where the rule has none of
+    its own. ``design.verdicts`` owns every violation no failing rule owns."""
 
 
 _CYCLE_KEYS = ("requirements.cycle", "powertrain.motor")
 
-RULES: tuple[RuleDef, ...] = (
+_RULES: tuple[RuleDef, ...] = (
     RuleDef(
         "stability.acceleration",
         "stability",
@@ -311,6 +315,29 @@ RULES: tuple[RuleDef, ...] = (
         configurable=False,
     ),
 )
+
+_OWNED = {
+    "stability.acceleration": ("stability.acceleration",),
+    "stability.hill-start": ("stability.hill-start",),
+    "stability.grade": ("stability.grade",),
+    "stability.lateral": ("stability.lateral",),
+    "motor.top-speed": ("motor.top-speed",),
+    "motor.grade-speed": ("motor.grade-speed",),
+    "motor.acceleration-time": ("motor.acceleration-time",),
+    "motor.peak-torque": ("cycle.motor-torque",),
+    "motor.max-speed": ("cycle.motor-speed",),
+    "motor.rms-torque": ("cycle.rms-torque",),
+    "pack.cell-current": ("cycle.cell-current", "pack.peak-current"),
+    "pack.terminal-voltage": ("cycle.terminal-voltage", "pack.terminal-voltage", "pack.no-current"),
+    "pack.max-voltage": ("pack.max-voltage",),
+    "pack.regen-current": ("pack.regen-current",),
+    "range": ("cycle.range", "pack.energy"),
+    "cycle.soc": ("cycle.soc",),
+    "cycle.trace": ("cycle.trace",),
+}
+
+RULES: tuple[RuleDef, ...] = tuple(r._replace(findings=_OWNED.get(r.id, ())) for r in _RULES)
+"""Every rule, in report order, with the finding codes it owns."""
 
 RULE_IDS: tuple[str, ...] = tuple(r.id for r in RULES)
 _BY_ID = {r.id: r for r in RULES}

@@ -10,6 +10,7 @@ import math
 from typing import Any
 
 from evcalc import __version__
+from evcalc.findings import Finding
 from evcalc.pipeline import Design
 from evcalc.sizing.demand import Demand, Envelope, MassBreakdown, OperatingPoint
 from evcalc.sizing.plausibility import implausible
@@ -341,7 +342,25 @@ def design_dict(design: Design, parts: tuple[str, ...] = ("mass", "demand")) -> 
         from evcalc.report.rules import rules_dict
 
         out.update(rules_dict(design.rules))
+    out["findings"] = [finding_dict(f) for f in design.findings]
     return out
+
+
+def finding_dict(f: Finding) -> dict[str, Any]:
+    """One finding's keys (docs/json-output.md): code, step, severity, value and limit in SI
+    with their unit, margin, the spec key and its line, the sentence."""
+    return {
+        "code": f.code,
+        "step": f.step,
+        "severity": f.severity,
+        "value": _num(f.value),
+        "limit": _num(f.limit),
+        "unit": f.unit,
+        "margin": _num(f.margin),
+        "key": f.key,
+        "line": f.line,
+        "message": f.message,
+    }
 
 
 def to_json(data: object) -> str:

@@ -8,13 +8,17 @@ whole number, so f is a staircase: a slope is taken only across more than a few 
 
 from __future__ import annotations
 
+from evcalc.findings import Finding
+
 
 def settled(mass_in: float, mass_out: float) -> bool:
     """Whether the pack sized for a vehicle carrying ``mass_in`` weighs the same (0.1 %)."""
     return abs(mass_out - mass_in) <= 1e-3 * max(mass_out, 1e-9)
 
 
-def next_pack_mass(inputs: list[float], outputs: list[float], string_mass: float) -> float | str:
+def next_pack_mass(
+    inputs: list[float], outputs: list[float], string_mass: float
+) -> float | Finding:
     """The next pack mass to size the vehicle with, or why the closure diverges. [kg]
 
     ``inputs`` are the pack masses tried (the first 0), ``outputs`` the masses of the packs
@@ -26,11 +30,8 @@ def next_pack_mass(inputs: list[float], outputs: list[float], string_mass: float
     local = (outputs[-1] - outputs[-2]) / (inputs[-1] - inputs[-2])
     overall = (outputs[-1] - outputs[0]) / inputs[-1]
     if local >= 1.0 and overall >= 1.0:
-        return (
-            f"mass closure diverges: each kg of pack needs {local:.3g} kg more pack "
-            f"({mass_in:.4g} kg in, {out:.4g} kg out), so the pack cannot carry "
-            "itself; a lighter or denser cell, or a shorter range, would help"
-        )
+        facts = {"slope": local, "mass_out": out}
+        return Finding("pack.mass-closure-diverges", mass_in, facts=facts)
     if local < 1.0:
         return mass_in + (out - mass_in) / (1.0 - local)
     return out

@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 
 from evcalc.catalogue.arrays import CellArrays, MotorArrays, cell_arrays, motor_arrays
 from evcalc.catalogue.models import CellEntry, MotorEntry
+from evcalc.findings import KIND_CODES, Finding, messages
 from evcalc.physics._array import Array
 from evcalc.physics.cycle import steps
 from evcalc.sizing.cycle_batch import BatchResult, DesignBatch, PackBatch, check_batch
@@ -51,7 +52,8 @@ __all__ = [
 
 
 class Violation(NamedTuple):
-    """A run of consecutive steps that break one limit. [s; worst and limit in ``unit``]"""
+    """A run of consecutive steps that break one limit, as the report shows it (``worst`` and
+    ``limit`` in ``unit``: rpm, %, km/h where the finding has SI). [s]"""
 
     kind: str
     start: float
@@ -60,7 +62,21 @@ class Violation(NamedTuple):
     worst: float
     limit: float
     unit: str
-    message: str
+    finding: Finding
+
+    @property
+    def message(self) -> str:
+        return self.finding.message
+
+
+def violation(
+    kind: str, start: float, end: float, steps: int, worst: float, limit: float
+) -> Violation:
+    """A run of violating steps of ``kind``, its figures in SI. [s; SI]"""
+    unit, scale = _UNITS[kind]
+    facts = {"start": start, "end": end, "steps": steps}
+    found = Finding(KIND_CODES[kind], worst, limit, facts)
+    return Violation(kind, start, end, steps, worst / scale, limit / scale, unit, found)
 
 
 class CycleCheck(NamedTuple):
@@ -85,16 +101,22 @@ class CycleCheck(NamedTuple):
         return float(self.result.battery[0]) / distance if distance > 0 else math.nan
 
     @property
-    def reasons(self) -> list[str]:
+    def findings(self) -> list[Finding]:
         """The verdicts: every violation, and a range short of the requirement."""
-        out = [v.message for v in self.violations]
-        if self.range is not None and self.range_needed is not None:
-            if self.range < self.range_needed * (1 - 1e-9):
-                out.append(
-                    f"range {self.range / 1000:.4g} km on {self.cycle.name} is short of the "
-                    f"required {self.range_needed / 1000:.4g} km"
-                )
-        return out
+        return [v.finding for v in self.violations] + range_findings(
+            self.range, self.range_needed, self.cycle.name
+        )
+
+    @property
+    def reasons(self) -> list[str]:
+        return messages(self.findings)
+
+
+def range_findings(distance: float | None, needed: float | None, cycle: str) -> list[Finding]:
+    """A range short of the requirement. [m]"""
+    if distance is None or needed is None or distance >= needed * (1 - 1e-9):
+        return []
+    return [Finding("cycle.range", distance, needed, {"cycle": cycle})]
 
 
 def spec_cycle(spec: Spec, spec_file: str, override: str | None = None) -> Cycle:
@@ -213,7 +235,8 @@ _UNITS = {
     "rms_torque": _Units("N m", 1.0),
     "cell_current": _Units("A", 1.0),
     "terminal_voltage": _Units("V", 1.0),
-    "soc": _Units("", 0.01),
+    "soc": _Units("%", 0.01),
+    "trace": _Units("km/h", KMH),
 }
 
 
@@ -291,68 +314,27 @@ def _violations(
         "soc": (tr.soc[0], np.full_like(end, soc_low if soc_low is not None else 0.0), False),
     }
     for kind, mask in tr.violations.items():
-        unit, scale = _UNITS[kind]
         if kind == "rms_torque":
             if mask[0].any():
                 rms, rated = float(result.rms_torque[0]), float(result.rated_torque[0])
-                out.append(
-                    Violation(
-                        kind,
-                        float(start[0]),
-                        float(end[-1]),
-                        len(end),
-                        rms,
-                        rated,
-                        unit,
-                        f"RMS motor torque over the cycle {rms:.4g} N m is above the continuous "
-                        f"rating {rated:.4g} N m: the motor overheats on this cycle",
-                    )
-                )
+                out.append(violation(kind, float(start[0]), float(end[-1]), len(end), rms, rated))
             continue
         value, limit, largest = figures[kind]
         for first, last in _runs(mask[0]):
             span = slice(first, last + 1)
             pick = first + int(np.argmax(value[span]) if largest else np.argmin(value[span]))
-            worst, lim = float(value[pick]) / scale, float(limit[pick]) / scale
             out.append(
-                Violation(
+                violation(
                     kind,
                     float(start[first]),
                     float(end[last]),
                     last - first + 1,
-                    worst,
-                    lim,
-                    unit,
-                    _message(kind, worst, lim, float(start[first]), float(end[last])),
+                    float(value[pick]),
+                    float(limit[pick]),
                 )
             )
     out.sort(key=lambda v: (v.start, v.kind))
     return out
-
-
-def _message(kind: str, worst: float, limit: float, start: float, end: float) -> str:
-    when = f"from {start:.0f} s to {end:.0f} s" if end - start > 1.5 else f"at {end:.0f} s"
-    if kind == "motor_torque":
-        return (
-            f"motor torque {worst:.4g} N m needed, {limit:.4g} N m available {when}: the design "
-            "cannot follow the cycle there"
-        )
-    if kind == "motor_speed":
-        return f"motor speed {worst:.5g} rpm above its maximum {limit:.5g} rpm {when}"
-    if kind == "cell_current":
-        return (
-            f"cell current {worst:.4g} A above the cell's {limit:.4g} A limit {when} "
-            "(at the end of the usable range)"
-        )
-    if kind == "terminal_voltage":
-        return (
-            f"terminal voltage sags to {worst:.4g} V, below the {limit:.4g} V limit "
-            f"(controller minimum or cell cut-off) {when}, at the end of the usable range"
-        )
-    return (
-        f"state of charge falls to {worst:.3g} %, below the usable floor {limit:.3g} % {when}: "
-        "the pack empties within one cycle"
-    )
 
 
 _PACK_KINDS = ("soc", "cell_current", "terminal_voltage")
@@ -466,22 +448,9 @@ def trace_violations(driven: Driven, tolerance: float = 2.0 * KMH) -> list[Viola
     out = []
     for first, last in _runs(bad):
         pick = first + int(np.argmax(driven.shortfall[first : last + 1]))
-        worst = float(driven.shortfall[pick]) / KMH
+        worst = float(driven.shortfall[pick])
         start, end = float(driven.time[first]), float(driven.time[last])
-        when = f"from {start:.0f} s to {end:.0f} s" if end - start > 1.5 else f"at {end:.0f} s"
-        out.append(
-            Violation(
-                "trace",
-                start,
-                end,
-                last - first + 1,
-                worst,
-                tolerance / KMH,
-                "km/h",
-                f"falls up to {worst:.3g} km/h behind the cycle {when} (tolerance "
-                f"{tolerance / KMH:.3g} km/h)",
-            )
-        )
+        out.append(violation("trace", start, end, last - first + 1, worst, tolerance))
     return out
 
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from evcalc.catalogue.loader import Catalogue
 from evcalc.catalogue.models import CellEntry, MotorEntry
+from evcalc.findings import Finding
 from evcalc.physics import drivetrain, roadload
 from evcalc.physics._array import Array
 from evcalc.sizing.demand import (
@@ -595,32 +596,26 @@ def with_motor(spec: Spec, demand: Demand, motor: MotorEntry, count: int, ratio:
     )
 
 
-def shortfalls(perf: Performance) -> list[str]:
+def shortfalls(perf: Performance) -> list[Finding]:
     """What the chosen motor really gives that falls short of a requirement (0.1 % slack for
     the integration grids)."""
     out = []
     # the top speed is a sustained requirement: judged on the continuous envelope when known
     top = perf.top_speed if perf.sustained_top_speed is None else perf.sustained_top_speed
     if top < perf.top_speed_needed * 0.999:
-        out.append(
-            f"the chosen motor sustains only {top / KMH:.4g} km/h on the flat "
-            f"(needs {perf.top_speed_needed / KMH:.4g} km/h)"
-        )
+        out.append(Finding("motor.top-speed", top, perf.top_speed_needed))
     if perf.grade_speed is not None and perf.grade_speed_needed is not None:
         if perf.grade_speed < perf.grade_speed_needed * 0.999:
-            out.append(
-                f"the chosen motor sustains the grade at only {perf.grade_speed / KMH:.4g} km/h "
-                f"(needs {perf.grade_speed_needed / KMH:.4g} km/h)"
-            )
+            out.append(Finding("motor.grade-speed", perf.grade_speed, perf.grade_speed_needed))
     if perf.accel_time is not None and perf.accel_time_needed is not None:
         if perf.accel_time > perf.accel_time_needed * 1.001:
-            needs = (
-                f"needs {perf.accel_time:.3g} s to"
-                if math.isfinite(perf.accel_time)
-                else "never reaches"  # the road load outgrows the motor's force on the way
-            )
-            out.append(
-                f"the chosen motor {needs} the target speed "
-                f"(allowed {perf.accel_time_needed:.3g} s)"
-            )
+            out.append(Finding("motor.acceleration-time", perf.accel_time, perf.accel_time_needed))
     return out
+
+
+def no_motor(choice: MotorChoice) -> Finding:
+    """Why no motor was chosen, naming the closest candidates."""
+    closest = tuple((c.motor.id, c.reason) for c in choice.candidates[:3])
+    return Finding(
+        "motor.none-feasible", facts={"judged": len(choice.candidates), "closest": closest}
+    )

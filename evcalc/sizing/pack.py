@@ -24,11 +24,13 @@ from __future__ import annotations
 
 import functools
 import math
+from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
 
 from evcalc.catalogue.models import CellEntry, MotorEntry, OcvKey, ocv_curve_of
+from evcalc.findings import Finding, messages, violations
 from evcalc.physics import battery as bp
 from evcalc.physics import drivetrain
 from evcalc.physics._array import Array
@@ -93,8 +95,8 @@ class Pack(NamedTuple):
     regen_current: float
     window: tuple[float, float] | None
     need: EnergyNeed
-    reasons: tuple[str, ...]
-    warnings: tuple[str, ...] = ()
+    findings: tuple[Finding, ...]
+    """What the pack step concludes: violations (the pack falls short) and warnings."""
     voltage_limit: float = 0.0
     """Lowest terminal voltage allowed: the cells' cut-off or the controller's minimum. [V]"""
     current_set_by: str = "cell limit"
@@ -110,8 +112,17 @@ class Pack(NamedTuple):
         return self.series * self.parallel
 
     @property
+    def reasons(self) -> list[str]:
+        """The sentences of the violations."""
+        return messages(self.findings)
+
+    @property
+    def warnings(self) -> list[str]:
+        return [f.message for f in self.findings if f.severity == "warning"]
+
+    @property
     def feasible(self) -> bool:
-        return not self.reasons
+        return not violations(self.findings)
 
 
 def point_efficiency(
@@ -240,6 +251,50 @@ def series_range(cell: CellEntry, window: tuple[float, float]) -> tuple[int, int
     return math.ceil(low / cell.voltage_min - 1e-9), math.floor(high / cell.voltage_max + 1e-9)
 
 
+def window_findings(cell: CellEntry, series: int, window: tuple[float, float]) -> list[Finding]:
+    """How ``series`` cells in series fit the controller's voltage window: full above its
+    maximum or nominal below its minimum (violations), or empty below its minimum (a warning:
+    the energy there is not counted)."""
+    full, empty = series * cell.voltage_max, series * cell.voltage_min
+    nominal = series * cell.voltage_nominal
+    facts: dict[str, float] = {"series": series}
+    if full > window[1] * (1 + 1e-9):
+        return [Finding("pack.max-voltage", full, window[1], facts)]
+    if nominal < window[0]:
+        return [Finding("pack.min-voltage", nominal, window[0], facts)]
+    if empty < window[0] * (1 - 1e-9):
+        facts["cell_cutoff"] = cell.voltage_min
+        return [Finding("pack.controller-minimum", empty, window[0], facts)]
+    return []
+
+
+def count_findings(n_energy: int, n_current: int, n_regen: int, parallel: int) -> list[Finding]:
+    """A fixed parallel count against the strings the energy, the peak current and the regen
+    current need, each short one a violation."""
+    needs = (
+        ("pack.energy", n_energy),
+        ("pack.peak-current", n_current),
+        ("pack.regen-current", n_regen),
+    )
+    return [Finding(code, parallel, n) for code, n in needs if n > parallel]
+
+
+def sag_findings(
+    peak: float, sag: float, limit: float, series: int, parallel: int
+) -> list[Finding]:
+    """The terminal voltage under the peak power at the end of the usable range against its
+    limit (``sag`` not finite: no current delivers the peak). [W, V]"""
+    if sag >= limit * (1 - 1e-9):
+        return []
+    facts = {"peak_power": peak, "series": series, "parallel": parallel}
+    return [Finding("pack.terminal-voltage", sag, limit, facts)]
+
+
+def curb_mass_findings(mass: float, curb: float) -> list[Finding]:
+    """A pack said to be in the curb mass that weighs as much as it. [kg]"""
+    return [Finding("pack.curb-mass", mass, curb)] if mass >= curb else []
+
+
 def size_pack(
     spec: Spec,
     demand: Demand,
@@ -254,7 +309,7 @@ def size_pack(
     ``parallel_at_least`` raises N (the cycle check's resizing); a fixed N is never raised.
     """
     b = spec.battery
-    reasons: list[str] = []
+    findings: list[Finding] = []
     window = motor.voltage_range if motor is not None else None
     if b.series != "auto":
         series, series_by = int(b.series), "fixed in the spec"
@@ -277,25 +332,8 @@ def size_pack(
             series_by = f"the most whose full voltage stays within {window[1]:.4g} V"
     else:
         raise ValueError("a pack needs a motor, battery.voltage or battery.series")
-    warnings: list[str] = []
     if window is not None:
-        full, empty = series * cell.voltage_max, series * cell.voltage_min
-        if full > window[1] * (1 + 1e-9):
-            reasons.append(
-                f"{series} in series reach {full:.4g} V when full, above the controller's "
-                f"{window[1]:.4g} V"
-            )
-        elif series * cell.voltage_nominal < window[0]:
-            reasons.append(
-                f"{series} in series give {series * cell.voltage_nominal:.4g} V nominal, below "
-                f"the controller's minimum {window[0]:.4g} V"
-            )
-        elif empty < window[0] * (1 - 1e-9):
-            warnings.append(
-                f"the controller's minimum {window[0]:.4g} V ({window[0] / series:.3g} V per "
-                f"cell) lies above the cells' {cell.voltage_min:.3g} V cut-off ({empty:.4g} V): "
-                "the energy below it is not usable and is not counted"
-            )
+        findings += window_findings(cell, series, window)
 
     v_nom = series * cell.voltage_nominal
     limit_v = voltage_limit(cell, series, window)
@@ -303,10 +341,7 @@ def size_pack(
     cutoff = limit_v / series
     usable_per_string = series * b.usable_fraction * cell.usable_energy(cutoff)
     if usable_per_string <= 0:
-        reasons.append(
-            f"the cells hold no energy above the {limit_v:.4g} V limit ({cutoff:.3g} V per cell): "
-            "their open-circuit voltage never exceeds it"
-        )
+        findings.append(Finding("pack.no-energy", None, limit_v, {"cutoff": cutoff}))
         n_energy = 1
     else:
         n_energy = math.ceil(need.energy / usable_per_string - 1e-9)
@@ -346,11 +381,7 @@ def size_pack(
     for power, limit, _ in checks:
         per_string = min(limit, sag_room)
         if per_string <= 0:
-            reasons.append(
-                f"at the end of the usable range the open-circuit voltage ({v_low:.4g} V) is "
-                f"at the {limit_v:.4g} V limit: no current can be drawn; lower "
-                "battery.usable_fraction to keep a reserve"
-            )
+            findings.append(Finding("pack.no-current", v_low, limit_v))
             break
         strings = bp.strings_for_power(power, v_low, r_string, per_string)
         if strings > n_current:
@@ -387,9 +418,7 @@ def size_pack(
     if b.parallel != "auto":
         parallel = int(b.parallel)
         limited_by = "fixed in the spec"
-        for what, n in counts.items():
-            if n > parallel:
-                reasons.append(f"{what} needs {n} in parallel, the spec fixes {parallel}")
+        findings += count_findings(n_energy, n_current, n_regen, parallel)
     else:
         limited_by = max(counts, key=lambda k: counts[k])
         parallel = max(1, counts[limited_by])
@@ -400,26 +429,16 @@ def size_pack(
     peak = max((c[0] for c in checks), default=0.0)
     peak_current = float(bp.pack_current(peak, v_low, r_pack)) if peak > 0 else 0.0
     sag = float(bp.terminal_voltage(v_low, r_pack, peak_current)) if peak > 0 else v_low
-    if peak > 0 and not sag >= limit_v * (1 - 1e-9):
-        reasons.append(
-            f"at peak power ({peak / 1000:.4g} kW) and the end of the usable range the terminal "
-            f"voltage sags to {sag:.4g} V, below the {limit_v:.4g} V limit"
-            if math.isfinite(sag)
-            else f"{series}s{parallel}p cannot deliver the peak {peak / 1000:.4g} kW at the "
-            "end of the usable range at any current"
-        )
+    if peak > 0:
+        findings += sag_findings(peak, sag, limit_v, series, parallel)
     peak_kind = next((c[2] for c in checks if c[0] == peak), "continuous")
     peak_limit = next((c[1] for c in checks if c[0] == peak), cell.max_discharge_current)
     capacity = float(bp.pack_capacity(cell.capacity, parallel))
     energy = float(bp.pack_energy(cell.voltage_nominal, cell.capacity, series, parallel))
     cost = None if cell.price_usd is None else cell.price_usd * series * parallel
     mass = float(bp.pack_mass(cell.mass, series, parallel, b.pack_mass_factor))
-    if b.pack_in_curb_mass and mass >= spec.vehicle.curb_mass:
-        reasons.append(
-            f"the pack ({mass:.4g} kg) weighs as much as the curb mass "
-            f"({spec.vehicle.curb_mass:.4g} kg) said to include it; set "
-            "battery.pack_in_curb_mass = false to add it instead"
-        )
+    if b.pack_in_curb_mass:
+        findings += curb_mass_findings(mass, spec.vehicle.curb_mass)
     return Pack(
         cell=cell,
         series=series,
@@ -451,13 +470,24 @@ def size_pack(
         regen_current=regen_power / v_nom,
         window=window,
         need=need,
-        reasons=tuple(reasons),
-        warnings=tuple(warnings),
+        findings=tuple(findings),
         voltage_limit=limit_v,
         current_set_by=current_by,
         soc_floor=floor,
         soc_low=soc_low,
     )
+
+
+def fixed_pack_findings(pack: Pack) -> list[Finding]:
+    """The findings of a pack the spec fixes, each naming the pack."""
+    label = {"fixed": f"{pack.series}s{pack.parallel}p", "cell": pack.cell.id}
+    return [replace(f, facts={**f.facts, **label}) for f in pack.findings]
+
+
+def no_pack(packs: list[Pack]) -> Finding:
+    """Why no cell gives a feasible pack, naming the closest ones (``packs`` best first)."""
+    closest = tuple((p.cell.id, p.reasons[0]) for p in packs[:3])
+    return Finding("pack.none-feasible", facts={"closest": closest})
 
 
 def pack_score(pack: Pack, objective: str) -> float:

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Literal, NamedTuple, Protocol
 
 import numpy as np
 
+from evcalc.findings import Finding, violations
 from evcalc.rule_set import RULES, RuleDef
 from evcalc.toml_lines import KeyLines
 from evcalc.units import KMH, RPM
@@ -48,7 +49,7 @@ class RuleResult(NamedTuple):
     ``sense`` says how the value must relate to the limit; ``margin`` is limit / value
     ("at most") or value / limit ("at least"), None when the rule could not be judged;
     ``min_margin`` is what the rule asks of it. ``key`` is the spec key the ``line`` is of
-    (None: the rule points at the file as a whole). ``owns`` are the steps' verdicts this
+    (None: the rule points at the file as a whole). ``owns`` are the steps' findings this
     failure accounts for.
     """
 
@@ -64,7 +65,7 @@ class RuleResult(NamedTuple):
     key: str | None = None
     line: int | None = None
     sense: Sense = "at most"
-    owns: tuple[str, ...] = ()
+    owns: tuple[Finding, ...] = ()
 
 
 class SkippedRule(NamedTuple):
@@ -98,12 +99,15 @@ class DesignResults(Protocol):
     stability: Stability
     margins: dict[str, Margin]
     steps: tuple[str, ...]
-    reasons_by_step: dict[str, list[str]]
+    findings_by_step: dict[str, list[Finding]]
     motor: MotorChoice | None
     performance: Performance | None
     pack: Pack | None
     cycle: CycleCheck | None
     drive_cycle: Cycle | None
+
+    @property
+    def findings(self) -> list[Finding]: ...
 
     @property
     def reasons(self) -> list[str]: ...
@@ -117,7 +121,7 @@ class _Judged(NamedTuple):
     unit: str
     sense: Sense
     text: str
-    owns: tuple[str, ...] = ()
+    owns: tuple[Finding, ...] = ()
     failure: str | None = None
     """The message when the requirement itself is not met (margin below 1)."""
     slack: float = 1e-9
@@ -130,12 +134,12 @@ def _stated(
     unit: str,
     sense: Sense,
     text: str,
-    owns: tuple[str, ...],
+    owns: tuple[Finding, ...],
     slack: float = 1e-9,
 ) -> _Judged:
-    """A rule whose failure is stated by the step that owns it: its first verdict (the
-    sentence the step already gave) is the message when the requirement is not met."""
-    failure = owns[0] if owns else None
+    """A rule whose failure is stated by the step that owns it: its first finding's sentence
+    is the message when the requirement is not met."""
+    failure = owns[0].message if owns else None
     return _Judged(value, limit, unit, sense, text, owns=owns, failure=failure, slack=slack)
 
 
@@ -145,11 +149,12 @@ class _Skip(NamedTuple):
 
 class _Blocked(NamedTuple):
     reason: str
-    owns: tuple[str, ...]
+    owns: tuple[Finding, ...]
 
 
 _Outcome = _Judged | _Skip | _Blocked
-_Evaluator = Callable[["_Context", "float | None"], _Outcome]
+_Owned = tuple[Finding, ...]
+_Evaluator = Callable[["_Context", "float | None", _Owned], _Outcome]
 _ORDER = ("demand", "motor", "pack", "cycle")
 _NEEDS = {"stability": "stability", "demand": "demand", "motor": "motor", "pack": "pack"}
 
@@ -162,26 +167,16 @@ class _Context:
         self.spec = design.spec
 
     def blocked(self, upto: str) -> _Blocked:
-        """The verdict of the first step up to ``upto`` that found the design infeasible."""
+        """The violations of the first step up to ``upto`` that found the design infeasible."""
         for step in _ORDER[: _ORDER.index(upto) + 1]:
-            reasons = self.d.reasons_by_step.get(step) or []
-            if reasons:
+            found = violations(self.d.findings_by_step.get(step) or [])
+            if found:
                 return _Blocked(
                     f"cannot be judged: the {step} step found the design infeasible: "
-                    + "; ".join(reasons),
-                    tuple(reasons),
+                    + "; ".join(f.message for f in found),
+                    tuple(found),
                 )
         return _Blocked(f"cannot be judged: the {upto} step gave no result", ())
-
-    def pack_verdicts(self, *markers: str) -> tuple[str, ...]:
-        """The pack step's verdicts that name one of ``markers`` (the pack's figures a rule
-        judges; a verdict no marker names stays with ``design.verdicts``)."""
-        reasons = self.d.reasons_by_step.get("pack") or []
-        return tuple(r for r in reasons if any(m in r for m in markers))
-
-    def violations(self, kind: str) -> tuple[str, ...]:
-        c = self.d.cycle
-        return () if c is None else tuple(v.message for v in c.violations if v.kind == kind)
 
 
 def _fmt(x: float, digits: int = 4) -> str:
@@ -196,29 +191,25 @@ def _when(t: float) -> str:
 
 
 def _stability_margin(name: str, requirement: str) -> _Evaluator:
-    def judge(ctx: _Context, _: float | None) -> _Outcome:
-        from evcalc.sizing.stability import infeasibility
-
+    def judge(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
         m = ctx.d.margins.get(name)
         if m is None:
             return _Skip(f"no requirements.{requirement} in the spec")
         scale, unit = (100.0, "%") if m.unit == "" else (1.0, m.unit)
         need, limit = m.need * scale, m.limit * scale
-        sentences = tuple(infeasibility({name: m}))
-        return _Judged(
+        return _stated(
             need,
             limit,
             unit,
             "at most",
             f"needs {_fmt(need, 3)} {unit}; {m.limited_by} limits it to {_fmt(limit, 3)} {unit}",
-            owns=sentences,
-            failure=sentences[0] if sentences else None,
+            owned,
         )
 
     return judge
 
 
-def _braking(ctx: _Context, _: float | None) -> _Outcome:
+def _braking(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     d = ctx.d
     if d.cycle is not None and d.cycle.result.traces is not None:
         cycle = d.cycle.cycle
@@ -252,7 +243,6 @@ def _braking(ctx: _Context, _: float | None) -> _Outcome:
 
 def _motor_figure(
     pick: Callable[[Performance], tuple[float | None, float | None]],
-    alone: Callable[[Performance], Performance],
     unit: str,
     sense: Sense,
     text: Callable[[float, float], str],
@@ -261,27 +251,23 @@ def _motor_figure(
     """A rule on one figure of the chosen motor's performance.
 
     ``pick`` gives the figure and its requirement in ``unit`` (either None: the spec asks
-    nothing, skipped for ``missing``); ``alone`` sets the other figures so that they meet
-    theirs, leaving the rule the shortfall of its own figure; ``text`` words the two figures.
+    nothing, skipped for ``missing``); ``text`` words the two figures.
     """
 
-    def judge(ctx: _Context, _: float | None) -> _Outcome:
-        from evcalc.sizing.motor_select import shortfalls
-
+    def judge(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
         perf = ctx.d.performance
         if perf is None:
             return ctx.blocked("motor")
         value, needed = pick(perf)
         if value is None or needed is None:
             return _Skip(missing)
-        owns = tuple(shortfalls(alone(perf)))
         return _stated(
             value,
             needed,
             unit,
             sense,
             text(value, needed),
-            owns,
+            owned,
             slack=1e-3,  # shortfalls' 0.1 % for the integration grids
         )
 
@@ -298,7 +284,6 @@ _top_speed = _motor_figure(
         _kmh(p.top_speed if p.sustained_top_speed is None else p.sustained_top_speed),
         _kmh(p.top_speed_needed),
     ),
-    lambda p: p._replace(grade_speed=None, accel_time=None),
     "km/h",
     "at least",
     lambda top, need: (
@@ -307,7 +292,6 @@ _top_speed = _motor_figure(
 )
 _grade_speed = _motor_figure(
     lambda p: (_kmh(p.grade_speed), _kmh(p.grade_speed_needed)),
-    lambda p: p._replace(top_speed=math.inf, sustained_top_speed=math.inf, accel_time=None),
     "km/h",
     "at least",
     lambda speed, need: (
@@ -317,7 +301,6 @@ _grade_speed = _motor_figure(
 )
 _accel_time = _motor_figure(
     lambda p: (p.accel_time, p.accel_time_needed),
-    lambda p: p._replace(top_speed=math.inf, sustained_top_speed=math.inf, grade_speed=None),
     "s",
     "at most",
     lambda time, allowed: (
@@ -337,7 +320,7 @@ def _cycle_check(ctx: _Context) -> CycleCheck | _Blocked:
     return c
 
 
-def _peak_torque(ctx: _Context, _: float | None) -> _Outcome:
+def _peak_torque(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     c = _cycle_check(ctx)
     if isinstance(c, _Blocked):
         return c
@@ -346,7 +329,6 @@ def _peak_torque(ctx: _Context, _: float | None) -> _Outcome:
     # what the cycle asks of the motor (what it delivers never exceeds its envelope)
     torque, available = tr.demanded_torque[0], tr.peak_torque[0]
     driving = np.flatnonzero(torque > 1e-12)
-    owns = ctx.violations("motor_torque")
     if driving.size == 0:
         return _Judged(0.0, None, "N m", "at most", f"the motor never drives on {c.cycle.name}")
     i = int(driving[np.argmin(available[driving] / torque[driving])])
@@ -358,12 +340,12 @@ def _peak_torque(ctx: _Context, _: float | None) -> _Outcome:
         "at most",
         f"{_fmt(float(torque[i]))} N m needed on {c.cycle.name} {_when(float(tr.time[0][i]))} "
         f"at {_fmt(speed)} rpm; the peak envelope gives {_fmt(float(available[i]))} N m there",
-        owns=owns,
-        failure=None if not owns else f"{owns[0]} ({len(owns)} stretch(es) in all)",
+        owns=owned,
+        failure=None if not owned else f"{owned[0].message} ({len(owned)} stretch(es) in all)",
     )
 
 
-def _max_speed(ctx: _Context, _: float | None) -> _Outcome:
+def _max_speed(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     from evcalc.sizing.cycle_batch import SPEED_TOLERANCE
 
     c = _cycle_check(ctx)
@@ -375,7 +357,6 @@ def _max_speed(ctx: _Context, _: float | None) -> _Outcome:
     speed = tr.motor_speed[0]
     i = int(np.argmax(speed))
     top, limit = float(speed[i]) / RPM, choice.motor.max_speed / RPM
-    owns = ctx.violations("motor_speed")
     return _stated(
         top,
         limit,
@@ -383,28 +364,27 @@ def _max_speed(ctx: _Context, _: float | None) -> _Outcome:
         "at most",
         f"the motor turns at up to {_fmt(top, 5)} rpm on {c.cycle.name} "
         f"({_when(float(tr.time[0][i]))}); its maximum is {_fmt(limit, 5)} rpm",
-        owns,
+        owned,
         slack=SPEED_TOLERANCE,
     )
 
 
-def _rms_torque(ctx: _Context, _: float | None) -> _Outcome:
+def _rms_torque(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     c = _cycle_check(ctx)
     if isinstance(c, _Blocked):
         return c
     rms, rated = float(c.result.rms_torque[0]), float(c.result.rated_torque[0])
-    owns = ctx.violations("rms_torque")
     return _stated(
         rms,
         rated,
         "N m",
         "at most",
         f"RMS torque {_fmt(rms)} N m over {c.cycle.name}; continuous rating {_fmt(rated)} N m",
-        owns,
+        owned,
     )
 
 
-def _continuous_share(ctx: _Context, limit: float | None) -> _Outcome:
+def _continuous_share(ctx: _Context, limit: float | None, owned: _Owned) -> _Outcome:
     c = _cycle_check(ctx)
     if isinstance(c, _Blocked):
         return c
@@ -451,7 +431,7 @@ def _pack_traces(ctx: _Context) -> tuple[CycleCheck, np.ndarray, np.ndarray] | N
     return c, tr.time[0], tr.low_cell_current[0]
 
 
-def _cell_current(ctx: _Context, _: float | None) -> _Outcome:
+def _cell_current(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     p = _pack(ctx)
     if isinstance(p, _Blocked):
         return p
@@ -481,7 +461,6 @@ def _cell_current(ctx: _Context, _: float | None) -> _Outcome:
                 )
             )
     value, limit, where = max(found, key=lambda f: f[0] / f[1] if f[1] > 0 else math.inf)
-    owns = ctx.violations("cell_current") + ctx.pack_verdicts("peak current needs")
     return _Judged(
         value,
         limit,
@@ -489,11 +468,11 @@ def _cell_current(ctx: _Context, _: float | None) -> _Outcome:
         "at most",
         f"{_fmt(value, 3)} A per cell {where} {_fmt(limit, 3)} A (at the end of the usable "
         f"range, {p.cell.id}, {p.series}s{p.parallel}p)",
-        owns=owns,
+        owns=owned,
     )
 
 
-def _c_rate(ctx: _Context, limit: float | None) -> _Outcome:
+def _c_rate(ctx: _Context, limit: float | None, owned: _Owned) -> _Outcome:
     p = _pack(ctx)
     if isinstance(p, _Blocked):
         return p
@@ -511,7 +490,7 @@ def _c_rate(ctx: _Context, limit: float | None) -> _Outcome:
     )
 
 
-def _terminal_voltage(ctx: _Context, _: float | None) -> _Outcome:
+def _terminal_voltage(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     p = _pack(ctx)
     if isinstance(p, _Blocked):
         return p
@@ -521,9 +500,6 @@ def _terminal_voltage(ctx: _Context, _: float | None) -> _Outcome:
         if window is not None and window[0] >= p.series * p.cell.voltage_min
         else "the cells' cut-off"
     )
-    owns = ctx.violations("terminal_voltage") + ctx.pack_verdicts(
-        "terminal voltage sags", "cannot deliver the peak", "no current can be drawn"
-    )
     if not math.isfinite(p.sag_voltage):
         return _Judged(
             None,
@@ -532,7 +508,7 @@ def _terminal_voltage(ctx: _Context, _: float | None) -> _Outcome:
             "at least",
             f"the {p.series}s{p.parallel}p pack cannot deliver the design's peak "
             f"({_fmt(p.peak_power / 1000, 3)} kW) at the end of the usable range",
-            owns=owns,
+            owns=owned,
         )
     found = [(p.sag_voltage, f"under the design's peak ({_fmt(p.peak_power / 1000, 3)} kW)")]
     cycle = _pack_traces(ctx)
@@ -552,11 +528,11 @@ def _terminal_voltage(ctx: _Context, _: float | None) -> _Outcome:
         "at least",
         f"the terminal voltage sags to {_fmt(value)} V {where} at the end of the usable range; "
         f"{floor} is {_fmt(p.voltage_limit)} V",
-        owns=owns,
+        owns=owned,
     )
 
 
-def _max_voltage(ctx: _Context, _: float | None) -> _Outcome:
+def _max_voltage(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     p = _pack(ctx)
     if isinstance(p, _Blocked):
         return p
@@ -567,13 +543,13 @@ def _max_voltage(ctx: _Context, _: float | None) -> _Outcome:
         p.window[1],
         "V",
         "at most",
-        owns=ctx.pack_verdicts("when full, above the controller"),
+        owns=owned,
         text=f"the full {p.series}s pack reaches {_fmt(p.voltage_max)} V; the controller "
         f"accepts up to {_fmt(p.window[1])} V",
     )
 
 
-def _regen_current(ctx: _Context, _: float | None) -> _Outcome:
+def _regen_current(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     p = _pack(ctx)
     if isinstance(p, _Blocked):
         return p
@@ -591,7 +567,7 @@ def _regen_current(ctx: _Context, _: float | None) -> _Outcome:
         limit,
         "A",
         "at most",
-        owns=ctx.pack_verdicts("regen current needs"),
+        owns=owned,
         text=f"{_fmt(p.regen_current)} A fed back at the peak regeneration "
         f"({_fmt(p.regen_power / 1000, 3)} kW); the cells take {_fmt(limit)} A "
         f"({_fmt(p.cell.max_charge_current, 3)} A x {p.parallel})",
@@ -601,7 +577,7 @@ def _regen_current(ctx: _Context, _: float | None) -> _Outcome:
 # -- the cycle ---------------------------------------------------------------------------------
 
 
-def _range(ctx: _Context, _: float | None) -> _Outcome:
+def _range(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     need = ctx.spec.requirements.range
     if need is None:
         return _Skip("no requirements.range in the spec")
@@ -610,8 +586,6 @@ def _range(ctx: _Context, _: float | None) -> _Outcome:
         return c
     if ctx.d.pack is None:
         return ctx.blocked("pack")
-    messages = {v.message for v in c.violations}
-    owns = tuple(r for r in c.reasons if r not in messages) + ctx.pack_verdicts("energy needs")
     if c.range is None:
         return _Judged(
             None,
@@ -619,7 +593,7 @@ def _range(ctx: _Context, _: float | None) -> _Outcome:
             "km",
             "at least",
             f"no range on {c.cycle.name}: the pack holds no usable energy or the cycle draws none",
-            owns=owns,
+            owns=owned,
         )
     return _stated(
         c.range / 1000,
@@ -627,11 +601,11 @@ def _range(ctx: _Context, _: float | None) -> _Outcome:
         "km",
         "at least",
         f"{_fmt(c.range / 1000)} km on {c.cycle.name}; {_fmt(need / 1000)} km required",
-        owns,
+        owned,
     )
 
 
-def _soc(ctx: _Context, _: float | None) -> _Outcome:
+def _soc(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     c = _cycle_check(ctx)
     if isinstance(c, _Blocked):
         return c
@@ -644,7 +618,6 @@ def _soc(ctx: _Context, _: float | None) -> _Outcome:
         return _Skip("the cycle check ran without the pack")
     i = int(finite[np.argmin(soc[finite])])
     lowest, floor = float(soc[i]) * 100, c.soc_low * 100
-    owns = ctx.violations("soc")
     return _stated(
         lowest,
         floor,
@@ -652,17 +625,16 @@ def _soc(ctx: _Context, _: float | None) -> _Outcome:
         "at least",
         f"one {c.cycle.name} from full leaves {_fmt(lowest, 3)} % state of charge at its lowest; "
         f"the usable range ends at {_fmt(floor, 3)} %",
-        owns,
+        owned,
     )
 
 
-def _trace(ctx: _Context, _: float | None) -> _Outcome:
+def _trace(ctx: _Context, _: float | None, owned: _Owned) -> _Outcome:
     c = _cycle_check(ctx)
     if isinstance(c, _Blocked):
         return c
     behind = [v for v in c.violations if v.kind == "trace"]
     tolerance = behind[0].limit if behind else 2.0
-    owns = tuple(v.message for v in behind)
     if c.driven is None:
         return _Judged(
             0.0, tolerance, "km/h", "at most", f"follows {c.cycle.name}: never short of torque"
@@ -675,15 +647,15 @@ def _trace(ctx: _Context, _: float | None) -> _Outcome:
         "at most",
         f"falls up to {_fmt(worst, 3)} km/h behind {c.cycle.name}; "
         f"{_fmt(tolerance, 3)} km/h tolerated",
-        owns=owns,
-        failure=None if not owns else f"{owns[0]} ({len(owns)} stretch(es) in all)",
+        owns=owned,
+        failure=None if not owned else f"{owned[0].message} ({len(owned)} stretch(es) in all)",
     )
 
 
 # -- mass --------------------------------------------------------------------------------------
 
 
-def _gross(ctx: _Context, limit: float | None) -> _Outcome:
+def _gross(ctx: _Context, limit: float | None, owned: _Owned) -> _Outcome:
     if limit is None:
         return _Skip("no limit given in [rules]")
     m = ctx.d.demand.mass
@@ -701,7 +673,7 @@ def _gross(ctx: _Context, limit: float | None) -> _Outcome:
     )
 
 
-def _pack_share(ctx: _Context, limit: float | None) -> _Outcome:
+def _pack_share(ctx: _Context, limit: float | None, owned: _Owned) -> _Outcome:
     if limit is None:
         return _Skip("no limit given in [rules]")
     p = _pack(ctx)
@@ -722,7 +694,7 @@ def _pack_share(ctx: _Context, limit: float | None) -> _Outcome:
 
 
 def _axle(index: int, name: str) -> _Evaluator:
-    def judge(ctx: _Context, limit: float | None) -> _Outcome:
+    def judge(ctx: _Context, limit: float | None, owned: _Owned) -> _Outcome:
         if limit is None:
             return _Skip("no limit given in [rules]")
         loads = ctx.d.stability.axle_loads
@@ -836,7 +808,8 @@ def evaluate_rules(design: DesignResults, lines: KeyLines | None = None) -> Rule
             skipped.append(SkippedRule(r.id, r.step, f"switched off (rules.{r.id} = false)"))
             continue
         limit_kind = r.threshold in ("mass", "share", "c-rate")
-        outcome = _EVALUATORS[r.id](ctx, threshold if limit_kind else None)
+        owned = tuple(f for f in design.findings if f.code in r.findings)
+        outcome = _EVALUATORS[r.id](ctx, threshold if limit_kind else None, owned)
         if isinstance(outcome, _Skip):
             skipped.append(SkippedRule(r.id, r.step, outcome.reason))
             continue
@@ -896,8 +869,8 @@ def evaluate_rules(design: DesignResults, lines: KeyLines | None = None) -> Rule
 
 def _verdicts(design: DesignResults, results: list[RuleResult]) -> RuleResult:
     """``design.verdicts``: the steps' verdicts that no failing rule accounts for."""
-    owned = {s for r in results if not r.passed for s in r.owns}
-    open_ = [s for s in design.reasons if s not in owned]
+    owned = {id(f) for r in results if not r.passed for f in r.owns}
+    open_ = [f.message for f in violations(design.findings) if id(f) not in owned]
     return RuleResult(
         "design.verdicts",
         "design",

@@ -26,6 +26,7 @@ from typing import Literal, NamedTuple
 
 import numpy as np
 
+from evcalc.findings import Finding
 from evcalc.physics import roadload
 from evcalc.physics import stability as st
 from evcalc.sizing._search import crossing
@@ -362,32 +363,22 @@ def turn_speed(stab: Stability, radius: float) -> float:
     return float(st.max_cornering_speed(radius, stab.lateral_limit, stab.geometry.gravity))
 
 
-REQUIREMENT_WORDS = {
-    "acceleration": "the required acceleration",
-    "hill_start": "the required hill start",
-    "grade": "the required grade",
-    "turn": "the required turn",
+_CODES = {
+    "acceleration": "stability.acceleration",
+    "hill_start": "stability.hill-start",
+    "grade": "stability.grade",
+    "turn": "stability.lateral",
 }
 
 
-def infeasibility(margins: dict[str, Margin]) -> list[str]:
-    """One sentence per requirement beyond its limit, with what would help."""
-    fixes = {
-        "traction": "more friction, more weight on the driven axle, or all-wheel drive",
-        "wheelie": "a lower or more forward CG, or a longer wheelbase",
-        "tipping": "a lower or more forward CG",
-        "rollover": "a wider track or a lower CG",
-        "slide": "grippier tyres or a gentler requirement",
-    }
-    reasons = []
+def infeasibility(margins: dict[str, Margin], gravity: float) -> list[Finding]:
+    """A finding per requirement beyond its limit (the lateral one in m/s^2: ``gravity``
+    times the margin's g)."""
+    out = []
     for name, m in margins.items():
         if m.margin >= 1.0:
             continue
-        cause = m.limited_by.split(" ")[0]
-        fix = fixes.get(cause, "a gentler requirement")
-        unit = f" {m.unit}" if m.unit else ""
-        reasons.append(
-            f"{REQUIREMENT_WORDS[name]} needs {m.need:.3g}{unit} but {m.limited_by} "
-            f"limits it to {m.limit:.3g}{unit} (margin {m.margin:.2f}); try {fix}"
-        )
-    return reasons
+        scale = gravity if m.unit == "g" else 1.0
+        facts = {"limited_by": m.limited_by, "gravity": gravity}
+        out.append(Finding(_CODES[name], m.need * scale, m.limit * scale, facts))
+    return out

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from evcalc.findings import Finding
 from evcalc.sizing.closure import next_pack_mass, settled
 
 
@@ -18,7 +19,10 @@ def test_a_linear_closure_lands_on_its_fixed_point_in_one_secant_step() -> None:
 def test_a_gain_of_one_or_more_diverges() -> None:
     # f(m) = 100 + 1.2 m: every kilogram of pack needs 1.2 kg more.
     step = next_pack_mass([0.0, 100.0], [100.0, 220.0], string_mass=1.0)
-    assert isinstance(step, str) and "1.2 kg more pack" in step
+    assert isinstance(step, Finding) and step.code == "pack.mass-closure-diverges"
+    assert step.facts["slope"] == pytest.approx(1.2)
+    assert step.value == pytest.approx(100.0) and step.facts["mass_out"] == pytest.approx(220.0)
+    assert step.severity == "violation"
 
 
 def test_steps_within_a_few_strings_take_no_slope() -> None:

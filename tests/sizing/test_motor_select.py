@@ -287,10 +287,18 @@ def test_shortfalls_of_the_chosen_motor_are_reasons() -> None:
     ok = Performance(34.0, 33.3, 10.0, 5.0, 11.0, 12.0)
     assert shortfalls(ok) == []
     slow = Performance(30.0, 33.3, 4.0, 5.0, 13.0, 12.0)
-    reasons = shortfalls(slow)
-    assert len(reasons) == 3
-    assert "108 km/h" in reasons[0] and "119.9 km/h" in reasons[0]
-    assert "13 s" in reasons[2]
+    found = shortfalls(slow)
+    assert [f.code for f in found] == [
+        "motor.top-speed",
+        "motor.grade-speed",
+        "motor.acceleration-time",
+    ]
+    assert [(f.value, f.limit) for f in found] == [(30.0, 33.3), (4.0, 5.0), (13.0, 12.0)]
+    assert all(f.severity == "violation" and f.margin is not None and f.margin < 1 for f in found)
+    # one golden sentence: the speeds in km/h
+    assert (
+        found[0].message == "the chosen motor sustains only 108 km/h on the flat (needs 119.9 km/h)"
+    )
 
 
 def test_a_fixed_motor_efficiency_ties_the_energy_objective_and_mass_breaks_it(

@@ -460,7 +460,7 @@ def test_paper_pack_100s60p(spec_file: str) -> None:
     assert len(pack.warnings) == 1
     assert "250 V" in pack.warnings[0] and "288 V" in pack.warnings[0]
     assert pack.feasible, pack.reasons
-    assert design.reasons_by_step["pack"] == []
+    assert [f.code for f in design.findings_by_step["pack"]] == ["pack.controller-minimum"]
     assert pack.mass == pytest.approx(6000 * 0.070 * 1.4, rel=1e-12)  # 588 kg (estimated)
 
     # Usable energy: the cell is NMC without a table of its own, so its curve is Chen's NMC
@@ -721,13 +721,17 @@ def test_fixed_parallel_below_the_energy_need_is_infeasible(spec_file: str) -> N
     # the pack the spec fixes is reported, with its figures and what it falls short of
     assert design.pack is pack and not design.feasible
     assert pack.parallel == 50 and pack.n_energy == 77
-    assert pack.reasons == ("energy needs 77 in parallel, the spec fixes 50",)
+    # (and the warning that the controller's 40 V minimum lies above the cells' 35 V cut-off)
+    assert [(f.code, f.value, f.limit) for f in pack.findings] == [
+        ("pack.controller-minimum", 35.0, 40.0),
+        ("pack.energy", 50, 77),
+    ]
+    assert pack.reasons == ["energy needs 77 in parallel, the spec fixes 50"]
     assert pack.energy / WH == pytest.approx(14 * 50 * 9.0, rel=1e-12)
     assert pack.usable_energy == pytest.approx(50 * _string(pack.cell, 14, 40.0).usable, rel=1e-9)
-    assert any(
-        "energy needs 77" in r and "samsung-inr18650-25r" in r
-        for r in design.reasons_by_step["pack"]
-    )
+    found = design.findings_by_step["pack"][1]
+    assert found.code == "pack.energy" and found.facts["cell"] == "samsung-inr18650-25r"
+    assert found.key == "battery.parallel"
     # (the cycle itself would do with 50 strings, 200.2 km on the trapezoid: the lecture's
     # rated-power method asks 8.594 kWh where the trapezoid draws 5.61 kWh and the pack's
     # losses; see test_cycle_method_sizes_from_the_cycle)

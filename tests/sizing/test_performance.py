@@ -51,6 +51,7 @@ def test_a_top_speed_only_reached_in_a_burst_is_a_shortfall() -> None:
     from evcalc.sizing.motor_select import Performance
 
     burst_only = Performance(34.0, 33.3, None, None, None, None, sustained_top_speed=30.0)
-    assert any("sustains only 108" in r for r in shortfalls(burst_only))
+    (found,) = shortfalls(burst_only)
+    assert found.code == "motor.top-speed" and found.value == pytest.approx(30.0)
     fine = burst_only._replace(sustained_top_speed=33.4)
     assert shortfalls(fine) == []

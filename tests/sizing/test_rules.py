@@ -232,7 +232,11 @@ def test_acceleration_beyond_traction(tmp_path: Path) -> None:
     design = design_of(path)
     r = result(design, "stability.acceleration")
     assert not r.passed and r.margin is not None and r.margin < 1
-    assert r.message == design.reasons_by_step["stability"][0]
+    (found,) = design.findings_by_step["stability"]
+    # the launch rate plus the road load per unit mass, as the rule judges it
+    assert found.code == "stability.acceleration" and found.value == pytest.approx(r.value)
+    assert found.value > 7.0
+    assert r.message == found.message
     assert r.line == line_of(path, "requirements.acceleration")
     # the verdict is the rule's: design.verdicts does not repeat it
     assert result(design, "design.verdicts").passed
@@ -295,8 +299,9 @@ def test_every_verdict_of_the_small_pack_belongs_to_a_rule(
     _, design = small_pack
     verdicts = result(design, "design.verdicts")
     assert verdicts.passed, verdicts.message
-    owned = {s for r in design.rules.failed for s in r.owns} if design.rules else set()
-    assert set(design.reasons) <= owned
+    owned = {id(f) for r in design.rules.failed for f in r.owns} if design.rules else set()
+    found = [f for f in design.findings if f.severity == "violation"]
+    assert found and all(id(f) in owned for f in found)
 
 
 def test_a_rule_switched_off_does_not_hide_an_infeasible_design(tmp_path: Path) -> None:
@@ -339,7 +344,9 @@ def test_rules_that_cannot_be_judged_fail_with_the_earlier_verdict(tmp_path: Pat
     path = derived(tmp_path, "city-car", "fast", {"requirements.top_speed": '"400 km/h"'})
     design = design_of(path)
     assert design.rules is not None and design.motor is not None and design.motor.motor is None
-    reason = design.reasons_by_step["motor"][0]
+    (found,) = design.findings_by_step["motor"]
+    assert found.code == "motor.none-feasible"
+    reason = found.message
     for rule_id in ("motor.top-speed", "motor.peak-torque", "pack.cell-current", "range"):
         r = result(design, rule_id)
         assert not r.passed and r.value is None and r.margin is None
