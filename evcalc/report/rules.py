@@ -43,7 +43,7 @@ def rule_dict(r: RuleResult) -> dict[str, Any]:
         "message": r.message,
         "key": r.key,
         "line": r.line,
-        "findings": list(rule(r.id).findings),
+        "findings": list(r.findings),
     }
 
 

@@ -66,6 +66,9 @@ class RuleResult(NamedTuple):
     line: int | None = None
     sense: Sense = "at most"
     owns: tuple[Finding, ...] = ()
+    findings: tuple[str, ...] = ()
+    """The finding codes the rule owns (``design.verdicts``: those of the violations it
+    accounts for in this design)."""
 
 
 class SkippedRule(NamedTuple):
@@ -831,6 +834,7 @@ def evaluate_rules(design: DesignResults, lines: KeyLines | None = None) -> Rule
                     key,
                     line or None,
                     owns=outcome.owns,
+                    findings=r.findings,
                 )
             )
             continue
@@ -861,6 +865,7 @@ def evaluate_rules(design: DesignResults, lines: KeyLines | None = None) -> Rule
                 line or None,
                 outcome.sense,
                 outcome.owns if not passed else (),
+                r.findings,
             )
         )
     results.append(_verdicts(design, results))
@@ -870,7 +875,8 @@ def evaluate_rules(design: DesignResults, lines: KeyLines | None = None) -> Rule
 def _verdicts(design: DesignResults, results: list[RuleResult]) -> RuleResult:
     """``design.verdicts``: the steps' verdicts that no failing rule accounts for."""
     owned = {id(f) for r in results if not r.passed for f in r.owns}
-    open_ = [f.message for f in violations(design.findings) if id(f) not in owned]
+    found = [f for f in violations(design.findings) if id(f) not in owned]
+    open_ = [f.message for f in found]
     return RuleResult(
         "design.verdicts",
         "design",
@@ -888,4 +894,6 @@ def _verdicts(design: DesignResults, results: list[RuleResult]) -> RuleResult:
             else "every step's verdict is one of the failing rules above"
         ),
         sense="at least",
+        owns=tuple(found),
+        findings=tuple(dict.fromkeys(f.code for f in found)),
     )

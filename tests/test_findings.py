@@ -1,0 +1,134 @@
+"""Findings as records: codes, figures, keys and lines, owned by rules; the sentences are
+written by one function per code and are what ``reasons`` lists."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from evcalc.cli import app
+from evcalc.findings import CODES, Finding, messages
+from evcalc.rule_set import RULES
+from tests.conftest import ROOT
+from tests.sweep.helpers import FIXED, write_spec
+
+CITY = ROOT / "specs" / "city-car.toml"
+
+
+def _size(path: Path) -> tuple[int, dict]:  # type: ignore[type-arg]
+    result = CliRunner().invoke(app, ["size", str(path), "--json"], env={"COLUMNS": "100"})
+    return result.exit_code, json.loads(result.stdout)
+
+
+def _line_of(path: Path, text: str) -> int:
+    return next(i for i, line in enumerate(path.read_text().splitlines(), 1) if text in line)
+
+
+def test_a_margin_reads_the_sense_of_its_code() -> None:
+    # at most: limit / value (a need of 4 m/s^2 against a limit of 3); at least: value / limit
+    accel = Finding("stability.acceleration", 4.0, 3.0, {"limited_by": "traction", "gravity": 9.8})
+    assert accel.margin == pytest.approx(0.75) and accel.sense == "at most"
+    short = Finding("cycle.range", 150e3, 200e3, {"cycle": "wltc3b"})
+    assert short.margin == pytest.approx(0.75) and short.sense == "at least"
+    assert short.unit == "m" and short.step == "cycle" and short.key == "requirements.range"
+    # the sentence shows km; the record keeps metres
+    assert short.message == "range 150 km on wltc3b is short of the required 200 km"
+    assert messages([short, Finding("pack.controller-minimum", 1.0, 2.0, {})]) == [short.message]
+
+
+def test_an_unknown_code_is_a_bug_not_a_record() -> None:
+    with pytest.raises(ValueError, match="unknown finding code"):
+        Finding("pack.no-such-thing")
+
+
+def test_every_code_is_documented_with_its_step_severity_unit_and_owner() -> None:
+    docs = (ROOT / "docs" / "json-output.md").read_text()
+    rows = {line.split("|")[1].strip(" `"): line for line in docs.splitlines() if "| `" in line}
+    owner = {c: r.id for r in RULES for c in r.findings}
+    for code, c in CODES.items():
+        assert code in rows, code
+        cells = [cell.strip(" `") for cell in rows[code].split("|")[1:-1]]
+        assert cells[1:4] == [c.step, c.severity, c.unit or "-"], code
+        assert cells[6] == owner.get(code, "design.verdicts"), code
+
+
+def test_every_rule_lists_the_codes_it_owns_in_the_docs() -> None:
+    docs = (ROOT / "docs" / "rules.md").read_text()
+    rows = {line.split("|")[1].strip(" `"): line for line in docs.splitlines() if "| `" in line}
+    for r in RULES:
+        assert all(f"`{code}`" in rows[r.id].split("|")[-2] for code in r.findings), r.id
+        assert all(code in CODES for code in r.findings), r.id
+
+
+def test_no_code_is_owned_by_two_rules() -> None:
+    owned = [c for r in RULES for c in r.findings]
+    assert len(owned) == len(set(owned))
+
+
+def test_an_infeasible_design_has_a_finding_for_every_reason(tmp_path: Path) -> None:
+    # 0-100 km/h in 7 s (README "Your first hour", step 3): beyond the front tyres, and then
+    # beyond any motor of the catalogue
+    path = tmp_path / "quick.toml"
+    path.write_text(CITY.read_text().replace('time = "12 s"', 'time = "7 s"'))
+    code, data = _size(path)
+    assert code == 1 and not data["feasible"]
+    found = data["findings"]
+    assert [f["code"] for f in found] == [
+        "stability.acceleration",
+        "demand.acceleration-unreachable",
+        "motor.none-feasible",
+    ]
+    assert [f["message"] for f in found if f["severity"] == "violation"] == data["reasons"]
+    accel = found[0]
+    assert accel["unit"] == "m/s^2" and accel["value"] > accel["limit"] > 0
+    assert accel["margin"] == pytest.approx(accel["limit"] / accel["value"])
+    assert accel["key"] == "requirements.acceleration"
+    assert accel["line"] == _line_of(path, "acceleration = {")
+    assert found[2]["key"] == "powertrain.motor" and found[2]["line"] == _line_of(path, "motor =")
+    # the rule that owns the stability finding says so; the motor rules, blocked, account
+    # for the demand step's finding; design.verdicts takes the rest
+    rules = {r["id"]: r for r in data["rules"]}
+    assert rules["stability.acceleration"]["findings"] == ["stability.acceleration"]
+    assert rules["stability.acceleration"]["message"] == accel["message"]
+    verdicts = rules["design.verdicts"]
+    assert not verdicts["passed"]
+    assert verdicts["findings"] == ["motor.none-feasible"]
+    blocked = rules["motor.acceleration-time"]
+    assert not blocked["passed"] and blocked["message"].startswith("cannot be judged: the demand")
+
+
+def test_a_fixed_pack_too_small_has_its_figures_and_owning_rules(tmp_path: Path) -> None:
+    # the city car's motor, ratio and cell with a 100s21p pack: too few strings for energy
+    path = write_spec(tmp_path, "small", {**FIXED, "battery.parallel": "21"})
+    code, data = _size(path)
+    assert code == 1
+    energy = next(f for f in data["findings"] if f["code"] == "pack.energy")
+    needed = data["pack"]["parallel_needed"]["energy"]
+    assert energy["value"] == 21 and energy["limit"] == needed > 21 and energy["unit"] == ""
+    assert energy["margin"] == pytest.approx(21 / needed)
+    assert energy["key"] == "battery.parallel" and energy["line"] == _line_of(path, "parallel = 21")
+    short = next(f for f in data["findings"] if f["code"] == "cycle.range")
+    assert short["unit"] == "m" and short["value"] < short["limit"] == pytest.approx(200e3)
+    rules = {r["id"]: r for r in data["rules"]}
+    assert not rules["range"]["passed"] and rules["range"]["findings"] == [
+        "cycle.range",
+        "pack.energy",
+    ]
+    # every violation is owned by a failing rule: design.verdicts passes
+    assert rules["design.verdicts"]["passed"] and rules["design.verdicts"]["findings"] == []
+
+
+def test_check_json_names_the_codes_its_rules_own() -> None:
+    result = CliRunner().invoke(app, ["check", str(CITY), "--format", "json"])
+    assert result.exit_code == 0
+    (spec,) = json.loads(result.stdout)
+    owned = {r["id"]: r["findings"] for r in spec["rules"]}
+    assert owned["pack.terminal-voltage"] == [
+        "cycle.terminal-voltage",
+        "pack.terminal-voltage",
+        "pack.no-current",
+    ]
+    assert owned["stability.braking"] == []
