@@ -8,7 +8,6 @@ reported with its error and the others are still checked. The reports
 
 from __future__ import annotations
 
-import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal, NamedTuple
@@ -19,8 +18,6 @@ if TYPE_CHECKING:
     from evcalc.pipeline import Design
 
 Status = Literal["pass", "fail", "error"]
-
-_TOML_POSITION = re.compile(r"\bat line (\d+), column \d+")
 
 
 class Outcome(NamedTuple):
@@ -64,11 +61,8 @@ def _bad_input(path: Path, exc: EvcalcError) -> Outcome:
     from evcalc.toml_lines import spec_key_lines
 
     key = exc.key if isinstance(exc, InputError) else None
-    line = None
-    found = _TOML_POSITION.search(str(exc))
-    if found is not None:
-        line = int(found.group(1))
-    elif key is not None and (not isinstance(exc, InputError) or exc.file == str(path)):
+    line = exc.line if isinstance(exc, InputError) and exc.file == str(path) else None
+    if line is None and key is not None and isinstance(exc, InputError) and exc.file == str(path):
         lines = spec_key_lines(path)
         # the key itself, else the nearest table above it that the file writes
         parts = key.replace("[", ".[").split(".")

@@ -12,7 +12,8 @@ class EvcalcError(Exception):
 class InputError(EvcalcError):
     """Bad input: a file, its syntax, a key, a unit or a value out of range (exit 2).
 
-    The message names the file, the key path, what was given and what was expected.
+    The message names the file, the key path, what was given and what was expected; ``line``
+    is the line of the file the error is on, when the error knows it (a TOML syntax error).
     """
 
     def __init__(
@@ -23,9 +24,11 @@ class InputError(EvcalcError):
         key: str | None = None,
         given: object = None,
         hint: str | None = None,
+        line: int | None = None,
     ) -> None:
         self.file = file
         self.key = key
+        self.line = line
         self.given = given
         self.hint = hint
         self.detail = message

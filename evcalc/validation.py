@@ -390,4 +390,5 @@ def _syntax_error(exc: Exception, text: str, file: str) -> InputError:
         file=file,
         key=None if key is None else printable(key),
         hint=f"{number} | {quoted}" if quoted else None,
+        line=number,
     )
