@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -32,7 +32,8 @@ if TYPE_CHECKING:
     from evcalc.catalogue.loader import Catalogue
     from evcalc.cycles import Cycle
     from evcalc.sizing.cycle_check import CycleCheck
-    from evcalc.sizing.motor_select import MotorChoice, Performance
+    from evcalc.sizing.motor_fit import Performance
+    from evcalc.sizing.motor_select import MotorChoice
     from evcalc.sizing.pack import Pack
     from evcalc.sizing.rules import RuleReport
 
@@ -293,31 +294,85 @@ def _driven(design: Design, check: CycleCheck) -> CycleCheck:
 
 
 def _motor_step(design: Design, catalogue: Catalogue) -> None:
-    from evcalc.sizing.motor_select import (
-        candidate_motors,
-        choose_motor,
-        no_motor,
-        performance,
-        shortfalls,
-        with_motor,
-    )
+    from evcalc.sizing.motor_select import candidate_motors, choose_motor
 
     spec, mass = design.spec, design.demand.mass.total
-
-    def traction(slope: float) -> float:
-        return design.stability.traction_force(mass, slope)
-
     motors = candidate_motors(spec, catalogue, design.spec_file)
+    traction = design.stability.traction_force(mass, 0.0)
     choice = choose_motor(
-        spec, design.demand, motors, traction(0.0), design.drive_cycle, catalogue.cells
+        spec, design.demand, motors, traction, design.drive_cycle, catalogue.cells
     )
-    design.motor = choice
-    if choice.motor is None or choice.ratio is None:
-        design.findings_by_step["motor"] = [no_motor(choice)]
+    _with_choices([design], [choice])
+
+
+def _with_choices(designs: Sequence[Design], choices: Sequence[MotorChoice]) -> None:
+    """The motor step's results for designs that share their vehicle (they differ in the
+    motor's ratio at most): each design's choice, its demand on the motor and its performance,
+    the performances of one motor at all the chosen ratios in one pass."""
+    from evcalc.sizing.motor_fit import performances, shortfalls, with_motor
+    from evcalc.sizing.motor_select import no_motor
+
+    chosen: list[int] = []
+    for k, (design, choice) in enumerate(zip(designs, choices, strict=True)):
+        design.motor = choice
+        if choice.motor is None or choice.ratio is None:
+            design.findings_by_step["motor"] = [no_motor(choice)]
+        else:
+            chosen.append(k)
+    if not chosen:
         return
-    design.demand = with_motor(spec, design.demand, choice.motor, choice.motor_count, choice.ratio)
-    design.performance = perf = performance(choice, spec, design.demand, traction)
-    design.findings_by_step["motor"] = shortfalls(perf)
+    first = designs[chosen[0]]
+    spec, demand, mass = first.spec, first.demand, first.demand.mass.total
+    motor = choices[chosen[0]].motor
+    count = choices[chosen[0]].motor_count
+    assert motor is not None
+    assert all(choices[k].motor is motor for k in chosen)  # one motor, one vehicle
+    ratios = [r for k in chosen if (r := choices[k].ratio) is not None]
+    found = performances(
+        motor, count, ratios, spec, demand, lambda s: first.stability.traction_force(mass, s)
+    )
+    for k, ratio, perf in zip(chosen, ratios, found, strict=True):
+        design = designs[k]
+        design.demand = with_motor(design.spec, design.demand, motor, count, ratio)
+        design.performance = perf
+        design.findings_by_step["motor"] = shortfalls(perf)
+
+
+def designs_at_ratios(
+    spec: Spec, spec_file: str, ratios: Sequence[float], extra_catalogues: Sequence[Path] = ()
+) -> list[Design]:
+    """The stability, demand and motor steps of a spec that fixes its motor, at each of the
+    gear ``ratios`` (each its own design): what :func:`run` gives through the motor step at
+    each ratio, the stability and demand judged once and the motor at every ratio in one
+    pass (the batch route of a sweep). The rules are not judged."""
+    import numpy as np
+
+    from evcalc.catalogue.loader import load_catalogue
+    from evcalc.sizing.cycle_check import spec_cycle
+    from evcalc.sizing.motor_select import candidate_motors, choose_at
+
+    cycle = spec_cycle(spec, spec_file)
+    base = _run_once(spec, spec_file, ("stability", "demand"), extra_catalogues, 0.0, cycle)
+    catalogue = load_catalogue(catalogue_files(spec, spec_file, extra_catalogues))
+    (motor,) = candidate_motors(spec, catalogue, spec_file).values()
+    mass = base.demand.mass.total
+    traction = base.stability.traction_force(mass, 0.0)
+    at = np.asarray(ratios, dtype=np.float64)
+    choices = choose_at(spec, base.demand, motor, at, traction, cycle, catalogue.cells)
+    steps = ("stability", "demand", "motor")
+    designs = []
+    for ratio in at.tolist():
+        powertrain = spec.powertrain.model_copy(update={"gear_ratio": ratio})
+        designs.append(
+            replace(
+                base,
+                spec=spec.model_copy(update={"powertrain": powertrain}),
+                steps=steps,
+                findings_by_step=dict(base.findings_by_step),
+            )
+        )
+    _with_choices(designs, choices)
+    return designs
 
 
 def _demand_findings(spec: Spec, demand: Demand) -> list[Finding]:

@@ -282,7 +282,7 @@ def test_every_spec_chooses_a_real_motor(name: str) -> None:
 
 
 def test_shortfalls_of_the_chosen_motor_are_reasons() -> None:
-    from evcalc.sizing.motor_select import Performance, shortfalls
+    from evcalc.sizing.motor_fit import Performance, shortfalls
 
     ok = Performance(34.0, 33.3, 10.0, 5.0, 11.0, 12.0)
     assert shortfalls(ok) == []
@@ -320,7 +320,7 @@ def test_rotor_inertia_slows_the_launch(tmp_path: Path) -> None:
     # to the 800 kg: the 0-to-v time grows (about 45 / 800 = 5.6 % in the inertia-dominated
     # part).
     from evcalc.catalogue.loader import load_catalogue
-    from evcalc.sizing.motor_select import acceleration_times
+    from evcalc.sizing.motor_fit import acceleration_times
 
     (tmp_path / "motors.toml").write_text(MOTORS)
     base = load_catalogue([tmp_path / "motors.toml"]).motors["test-light"]

@@ -10,7 +10,7 @@ import pytest
 
 from evcalc.pipeline import SIZE_STEPS, run
 from evcalc.sizing.demand import resistance
-from evcalc.sizing.motor_select import flat_top_speed, shortfalls
+from evcalc.sizing.motor_fit import flat_top_speed, shortfalls
 from evcalc.spec import load_spec
 
 SPECS = Path(__file__).resolve().parents[2] / "specs"
@@ -48,7 +48,7 @@ def test_sustained_speeds_come_from_the_continuous_envelope(name: str) -> None:
 
 
 def test_a_top_speed_only_reached_in_a_burst_is_a_shortfall() -> None:
-    from evcalc.sizing.motor_select import Performance
+    from evcalc.sizing.motor_fit import Performance
 
     burst_only = Performance(34.0, 33.3, None, None, None, None, sustained_top_speed=30.0)
     (found,) = shortfalls(burst_only)

@@ -1,0 +1,323 @@
+"""What a motor gives through a gear ratio, over an array of ratios: the ratio interval in
+which its envelopes cover the demand, its wheel force, 0-to-v time, steady top speeds, and
+the performance of a chosen motor against the requirements.
+
+Every function takes an array of ratios (one design or candidate per ratio) so that a sweep
+judges many ratios in one call; one ratio is the one-element case of the same arithmetic.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from evcalc.catalogue.models import MotorEntry
+from evcalc.findings import Finding
+from evcalc.physics import drivetrain, roadload
+from evcalc.physics._array import Array
+from evcalc.sizing.demand import (
+    SUSTAINED,
+    Demand,
+    OperatingPoint,
+    envelope,
+    resistance,
+    with_powertrain,
+)
+from evcalc.spec import Spec
+
+_SPEED_GRID = 513  # envelope samples over each motor's speed range
+
+
+def _power_window(w: Array, p: Array, power: float) -> tuple[float, float] | None:
+    """The motor speeds [w_lo, w_hi] where the envelope power ``p`` (sampled at the speeds
+    ``w``) reaches ``power``. [rad/s]"""
+    ok = p >= power
+    if not ok.any():
+        return None
+    first, last = int(np.argmax(ok)), len(ok) - 1 - int(np.argmax(ok[::-1]))
+    lo = w[first]
+    if first > 0:  # interpolate the crossing between the grid points
+        p0, p1 = p[first - 1], p[first]
+        lo = w[first - 1] + (power - p0) / (p1 - p0) * (w[first] - w[first - 1])
+    return float(lo), float(w[last])
+
+
+def _interval_for_point(
+    p: OperatingPoint, envelope: tuple[Array, Array, Array], share: float
+) -> tuple[float, float] | str:
+    """Ratios at which one motor's envelope covers ``share`` of a point's wheel demand.
+
+    ``envelope`` is the envelope sampled once per motor: speeds, torques and powers."""
+    w, torque, shaft_power = envelope
+    if p.wheel_speed <= 0.0:
+        need = p.wheel_torque * share
+        if need <= 0.0:
+            return (0.0, math.inf)
+        t0 = float(torque[0])  # the grid starts at standstill
+        if t0 <= 0.0:
+            return "gives no torque at standstill"
+        return (need / t0, math.inf)
+    power = p.wheel_power * share
+    window = _power_window(w, shaft_power, power)
+    if window is None:
+        best = float(np.max(shaft_power))
+        return f"gives at most {best / 1000:.3g} kW but needs {power / 1000:.3g} kW"
+    lo, hi = window
+    return (lo / p.wheel_speed, hi / p.wheel_speed)
+
+
+POINT_WORDS = {
+    "top_speed": "top speed",
+    "grade": "the grade",
+    "acceleration": "acceleration",
+    "hill_start": "the hill start",
+}
+
+
+def ratio_interval(
+    motor: MotorEntry, count: int, demand: Demand, spec: Spec
+) -> tuple[float, float] | str:
+    """The gear-ratio interval through which a motor covers the demand, or why none does."""
+    share = 1.0 / (spec.powertrain.drivetrain_efficiency * count)
+    lo, hi = 0.0, math.inf
+    top = demand.usable["top_speed"]
+    hi = motor.max_speed / top.wheel_speed
+    limits: list[tuple[float, float, str]] = [(0.0, hi, "top speed within its max speed")]
+    # A "0 to v in t" point assumes a generic envelope (base speed a third of the target);
+    # a real motor is judged on its own envelope by the time it takes (see ``judge``).
+    acc = spec.requirements.acceleration
+    timed = acc is not None and acc.to is not None
+    checks: list[tuple[str, OperatingPoint, str]] = [
+        (name, p, "peak")
+        for name, p in demand.usable.items()
+        if not (timed and name == "acceleration")
+    ]
+    checks += [(name, p, "continuous") for name, p in demand.usable.items() if name in SUSTAINED]
+    w = np.linspace(0.0, motor.max_speed, _SPEED_GRID)
+    envelopes: dict[str, tuple[Array, Array, Array]] = {}
+    for name, p, kind in checks:
+        if kind not in envelopes:  # each envelope sampled once for all the points
+            torque = (motor.peak_torque_at if kind == "peak" else motor.continuous_torque_at)(w)
+            envelopes[kind] = (w, torque, torque * w)
+        window = _interval_for_point(p, envelopes[kind], share)
+        if isinstance(window, str):
+            return f"{kind} envelope {window} for {POINT_WORDS[name]}"
+        limits.append((window[0], window[1], f"{POINT_WORDS[name]} ({kind})"))
+    lo_limit = max(limits, key=lambda item: item[0])
+    hi_limit = min(limits, key=lambda item: item[1])
+    lo, hi = lo_limit[0], hi_limit[1]
+    if lo > hi:
+        return (
+            f"no ratio fits: {lo_limit[2]} needs i >= {lo:.3g} but "
+            f"{hi_limit[2]} allows i <= {hi:.3g}"
+        )
+    return (lo, hi)
+
+
+def wheel_force(
+    motor: MotorEntry,
+    count: int,
+    ratios: Array,
+    speed: Array,
+    spec: Spec,
+    traction_force: float,
+    continuous: bool = False,
+) -> Array:
+    """Peak (or, ``continuous``, sustained) force at the wheels for each ratio (rows) over
+    speeds (a grid shared by every ratio, or one row per ratio), never above the traction cap:
+    n motors' envelope torque through the ratio and the drivetrain. [N]"""
+    r = spec.vehicle.wheel_radius
+    i = ratios[:, None]
+    grid = speed[None, :] if np.ndim(speed) == 1 else speed
+    torque_at = motor.continuous_torque_at if continuous else motor.peak_torque_at
+    torque = torque_at(i * grid / r)
+    force = drivetrain.wheel_force(torque, i, spec.powertrain.drivetrain_efficiency, r, count)
+    return np.minimum(force, traction_force)
+
+
+def acceleration_times(
+    motor: MotorEntry,
+    count: int,
+    ratios: Array,
+    spec: Spec,
+    demand: Demand,
+    traction_force: float,
+    target: float,
+) -> Array:
+    """0-to-``target`` time on the flat for each ratio, with the motor's peak envelope. [s]
+
+    Integrates dt = m_eff dv / (F(v) - R(v)) with F the wheel force of ``count`` motors
+    through the drivetrain, never above the traction cap (vectorised over ratios).
+    """
+    v = np.linspace(0.0, target, 300)
+    force = wheel_force(motor, count, ratios, v, spec, traction_force)
+    resist = np.asarray(resistance(spec, demand.mass, v), dtype=float)
+    rotors = roadload.rotor_equivalent_mass(
+        motor.rotor_inertia or 0.0, ratios, spec.vehicle.wheel_radius, count
+    )
+    mass = (demand.mass.effective + rotors)[:, None]
+    return roadload.acceleration_time(v, force, resist[None, :], mass)
+
+
+def too_small(motor: MotorEntry, count: int, demand: Demand, spec: Spec) -> str | None:
+    """Why a motor cannot serve the demand at any ratio, when its rated figures alone show it:
+    no envelope gives more power than the peak (or, sustained, the rated) power. A quick
+    necessary test, so that the envelopes of motors far too small are not searched."""
+    share = 1.0 / (spec.powertrain.drivetrain_efficiency * count)
+    acc = spec.requirements.acceleration
+    timed = acc is not None and acc.to is not None
+    for name, p in demand.usable.items():
+        if p.wheel_speed <= 0.0 or (timed and name == "acceleration"):
+            continue
+        need = p.wheel_power * share
+        if motor.peak_power < need * (1 - 1e-9):
+            return (
+                f"peak envelope gives at most {motor.peak_power / 1000:.3g} kW but needs "
+                f"{need / 1000:.3g} kW for {POINT_WORDS[name]}"
+            )
+        if name in SUSTAINED and motor.rated_power < need * (1 - 1e-9):
+            return (
+                f"continuous envelope gives at most {motor.rated_power / 1000:.3g} kW but "
+                f"needs {need / 1000:.3g} kW for {POINT_WORDS[name]}"
+            )
+    return None
+
+
+def flat_top_speeds(
+    motor: MotorEntry,
+    count: int,
+    ratios: ArrayLike,
+    spec: Spec,
+    demand: Demand,
+    slope: float,
+    traction_force: float,
+    continuous: bool = False,
+) -> Array:
+    """The highest steady speed on a slope with this motor at each ratio, on its peak envelope
+    (a burst) or, ``continuous``, its continuous one (sustained): the last point of a grid of
+    2001 speeds up to the motor's maximum where the wheel force still carries the road load.
+    [m/s]"""
+    i = np.asarray(ratios, dtype=np.float64)
+    v = np.linspace(0.0, motor.max_speed * spec.vehicle.wheel_radius / i, 2001, axis=-1)
+    force = wheel_force(motor, count, i, v, spec, traction_force, continuous)
+    ok = force >= np.asarray(resistance(spec, demand.mass, v, slope), dtype=float)
+    last = np.argmin(ok, axis=1) - 1  # the point before the first that falls short
+    speeds = np.where(ok.all(axis=1), v[:, -1], v[np.arange(len(i)), np.maximum(last, 0)])
+    return np.asarray(np.where(ok[:, 0], speeds, 0.0), dtype=np.float64)
+
+
+def flat_top_speed(
+    motor: MotorEntry,
+    count: int,
+    ratio: float,
+    spec: Spec,
+    demand: Demand,
+    slope: float,
+    traction_force: float,
+    continuous: bool = False,
+) -> float:
+    """:func:`flat_top_speeds` at one ratio. [m/s]"""
+    return float(
+        flat_top_speeds(motor, count, [ratio], spec, demand, slope, traction_force, continuous)[0]
+    )
+
+
+class Performance(NamedTuple):
+    """What the chosen motor and ratio really give, against the requirements. [SI]"""
+
+    top_speed: float
+    top_speed_needed: float
+    grade_speed: float | None
+    grade_speed_needed: float | None
+    accel_time: float | None
+    accel_time_needed: float | None
+    sustained_top_speed: float | None = None
+    """The top speed on the flat on the continuous envelope, which the requirement (a
+    sustained point) is judged on; ``top_speed`` is the burst on the peak envelope. [m/s]"""
+
+
+def performances(
+    motor: MotorEntry,
+    count: int,
+    ratios: ArrayLike,
+    spec: Spec,
+    demand: Demand,
+    traction_force: Callable[[float], float],
+) -> list[Performance]:
+    """The real top speed (flat and on the grade) and 0-to-v time of the motor at each ratio,
+    against the requirements."""
+    i = np.asarray(ratios, dtype=np.float64)
+    req = spec.requirements
+    flat = traction_force(0.0)
+    top = flat_top_speeds(motor, count, i, spec, demand, 0.0, flat)
+    sustained = flat_top_speeds(motor, count, i, spec, demand, 0.0, flat, continuous=True)
+    grade: list[float | None] = [None] * len(i)
+    if req.grade is not None:
+        # the grade is a sustained requirement: its speed on the continuous envelope
+        slope = req.grade.slope
+        grip = traction_force(slope)
+        grade = flat_top_speeds(motor, count, i, spec, demand, slope, grip, True).tolist()
+    times: list[float | None] = [None] * len(i)
+    needed = None
+    acc = req.acceleration
+    if acc is not None and acc.to is not None and acc.time is not None:
+        times = acceleration_times(motor, count, i, spec, demand, flat, acc.to).tolist()
+        needed = acc.time
+    return [
+        Performance(
+            float(top[k]),
+            req.top_speed,
+            grade[k],
+            None if req.grade is None else req.grade.speed,
+            times[k],
+            needed,
+            float(sustained[k]),
+        )
+        for k in range(len(i))
+    ]
+
+
+def with_motor(spec: Spec, demand: Demand, motor: MotorEntry, count: int, ratio: float) -> Demand:
+    """The demand with motor-side and battery-side figures for the chosen motor and ratio."""
+    fixed = spec.powertrain.motor_efficiency
+
+    def fill(p: OperatingPoint) -> OperatingPoint:
+        p = with_powertrain(spec, p, ratio, None, count)
+        assert p.motor_speed is not None and p.motor_torque is not None
+        if fixed != "catalogue":
+            efficiency = float(fixed)
+        else:
+            efficiency = float(motor.efficiency_at(p.motor_speed, p.motor_torque))
+        return with_powertrain(spec, p, None, efficiency, count)
+
+    points = {name: fill(p) for name, p in demand.points.items()}
+    usable = {name: fill(p) for name, p in demand.usable.items()}
+    return demand._replace(
+        points=points,
+        usable=usable,
+        peak=envelope(list(usable.values())),
+        continuous=envelope([p for name, p in usable.items() if name in SUSTAINED]),
+        gear_ratio=ratio,
+        motor_efficiency=None if fixed == "catalogue" else float(fixed),
+    )
+
+
+def shortfalls(perf: Performance) -> list[Finding]:
+    """What the chosen motor really gives that falls short of a requirement (0.1 % slack for
+    the integration grids)."""
+    out = []
+    # the top speed is a sustained requirement: judged on the continuous envelope when known
+    top = perf.top_speed if perf.sustained_top_speed is None else perf.sustained_top_speed
+    if top < perf.top_speed_needed * 0.999:
+        out.append(Finding("motor.top-speed", top, perf.top_speed_needed))
+    if perf.grade_speed is not None and perf.grade_speed_needed is not None:
+        if perf.grade_speed < perf.grade_speed_needed * 0.999:
+            out.append(Finding("motor.grade-speed", perf.grade_speed, perf.grade_speed_needed))
+    if perf.accel_time is not None and perf.accel_time_needed is not None:
+        if perf.accel_time > perf.accel_time_needed * 1.001:
+            out.append(Finding("motor.acceleration-time", perf.accel_time, perf.accel_time_needed))
+    return out
