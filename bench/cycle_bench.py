@@ -163,10 +163,10 @@ def _sweep(vary: list[str], settings: list[tuple[str, object]]) -> dict[str, flo
     import tempfile
 
     from evcalc.sweep.engine import run_sweep
-    from evcalc.sweep.evaluate import FIGURES
     from evcalc.sweep.model import parse_vary_option, parse_vary_values
     from evcalc.sweep.output import open_writer
     from evcalc.sweep.plan import build_plan
+    from evcalc.sweep.rows import FIGURES
 
     varied = []
     for text in vary:

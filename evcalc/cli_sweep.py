@@ -210,9 +210,9 @@ def _sweep(
     from evcalc.cli_io import plot_format
     from evcalc.errors import UsageError
     from evcalc.sweep.engine import run_sweep
-    from evcalc.sweep.evaluate import FIGURES
     from evcalc.sweep.output import open_writer
     from evcalc.sweep.pareto import Front, parse_objectives
+    from evcalc.sweep.rows import FIGURES
 
     kind = None if plot is None else plot_format(plot)  # before the plan sizes the base spec
     plan, default_output = _plan(files, vary, settings, sample, seed, fix_sized, catalogue)

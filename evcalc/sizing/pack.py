@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import replace
+from collections.abc import Iterable
 from typing import NamedTuple
 
 import numpy as np
@@ -480,8 +480,13 @@ def size_pack(
 
 def fixed_pack_findings(pack: Pack) -> list[Finding]:
     """The findings of a pack the spec fixes, each naming the pack."""
-    label = {"fixed": f"{pack.series}s{pack.parallel}p", "cell": pack.cell.id}
-    return [replace(f, facts={**f.facts, **label}) for f in pack.findings]
+    return labelled(pack.findings, pack.series, pack.parallel, pack.cell.id)
+
+
+def labelled(found: Iterable[Finding], series: int, parallel: int, cell: str) -> list[Finding]:
+    """Findings of a fixed pack of ``series`` x ``parallel`` cells that name it."""
+    label = {"fixed": f"{series}s{parallel}p", "cell": cell}
+    return [Finding(f.code, f.value, f.limit, {**f.facts, **label}, f.key) for f in found]
 
 
 def no_pack(packs: list[Pack]) -> Finding:

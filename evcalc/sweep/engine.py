@@ -22,9 +22,10 @@ from dataclasses import dataclass
 from typing import Any
 
 from evcalc.errors import UsageError
-from evcalc.sweep.evaluate import ChunkResult, evaluate_chunk
+from evcalc.sweep.evaluate import evaluate_chunk
 from evcalc.sweep.output import RowWriter
 from evcalc.sweep.plan import Chunk, Plan
+from evcalc.sweep.rows import ChunkResult
 
 Rows = Sequence[dict[str, Any]]
 

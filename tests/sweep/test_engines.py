@@ -13,8 +13,9 @@ from pathlib import Path
 import pytest
 
 import evcalc.sweep.engine as engine
-from evcalc.sweep.evaluate import ChunkResult, evaluate_chunk
+from evcalc.sweep.evaluate import evaluate_chunk
 from evcalc.sweep.plan import Chunk
+from evcalc.sweep.rows import ChunkResult
 from tests.sweep.helpers import FIXED, invoke, read_rows, write_spec
 
 pytestmark = pytest.mark.slow  # worker pools, Dask and a long sweep interrupted

@@ -33,6 +33,7 @@ def size_figures(spec: Path) -> dict[str, object]:
         "range_km": cycle["range_km"],
         "accel_time_s": data["motor"]["performance"]["accel_time_s"],
         "violations": len(cycle["violations"]),
+        "reasons": "; ".join(data["reasons"]),
     }
 
 
@@ -55,6 +56,8 @@ def check_row(row: dict[str, str], expected: dict[str, object]) -> None:
         assert isinstance(value, float)
         assert math.isclose(float(row[key]), value, rel_tol=REL), key
     assert (int(row["violation_steps"]) > 0) == (expected["violations"] > 0)
+    # the same findings, written by the same functions: the same sentences
+    assert row["reasons"] == expected["reasons"]
 
 
 def test_sizing_keys_go_through_the_pipeline_as_size_does(tmp_path: Path) -> None:
@@ -144,3 +147,43 @@ def test_payload_and_series_in_the_batch_as_size_does(tmp_path: Path) -> None:
             tmp_path, f"s{i}", FIXED | {"vehicle.payload": f'"{payload}"', "battery.series": series}
         )
         check_row(rows[i], size_figures(spec))
+
+
+def test_infeasible_designs_in_the_batch_give_size_s_reasons(tmp_path: Path) -> None:
+    # ratio 6 is below the motor's interval (the motor step fails); 12 strings break the
+    # cell current and the terminal voltage on the cycle (runs of steps) and fall short of
+    # the energy, the peak and the range; 30 strings pass
+    base = write_spec(tmp_path, "fixed", FIXED)
+    ratios, parallels = ["6", "11.8"], ["12", "30"]
+    out = tmp_path / "rows.csv"
+    code, _, err = invoke(
+        "sweep",
+        str(base),
+        "--vary",
+        f"powertrain.gear_ratio={','.join(ratios)}",
+        "--vary",
+        f"battery.parallel={','.join(parallels)}",
+        "--workers",
+        "1",
+        "-o",
+        str(out),
+    )
+    assert code == 0, err
+    rows = read_rows(out)
+    assert [r["evaluated_by"] for r in rows] == ["batch"] * 4
+    reasons = []
+    for i, (ratio, parallel) in enumerate((r, p) for r in ratios for p in parallels):
+        spec = write_spec(
+            tmp_path,
+            f"s{i}",
+            FIXED | {"powertrain.gear_ratio": ratio, "battery.parallel": parallel},
+        )
+        code, out, err = invoke("size", str(spec), "--json")
+        assert code in (0, 1), err
+        expected = json.loads(out)
+        assert rows[i]["reasons"] == "; ".join(expected["reasons"])
+        assert (rows[i]["feasible"] == "true") == expected["feasible"]
+        reasons.append(rows[i]["reasons"])
+    assert "no catalogue motor meets the demand" in reasons[0]
+    assert "cell current" in reasons[2] and " s " in reasons[2]  # a run of steps, with times
+    assert reasons[3] == ""

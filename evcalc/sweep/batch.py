@@ -1,0 +1,490 @@
+"""The batch route of a sweep: designs that the spec fixes (one motor, one cell, a ratio and
+both counts) and that differ only in payload, ratio, series and parallel count, judged by the
+pipeline's steps over batches of designs, each row what ``evcalc size`` gives for its design:
+
+- per distinct payload (the vehicle's mass): the stability and demand steps once, and the
+  motor step at every ratio of the chunk in one pass (:func:`evcalc.pipeline.designs_at_ratios`);
+- per distinct (payload, ratio, series): the pack's needs (energy, peak and regen current)
+  by :func:`evcalc.sizing.pack.size_pack`; each design's parallel count is judged against them
+  with the pack step's own findings (:mod:`evcalc.sizing.pack`);
+- every design: the drive-cycle check, the chunk's designs in one call of
+  :func:`evcalc.sizing.cycle_batch.check_batch`, and the range; a design the check finds in
+  violation is checked again alone, as ``size`` does, for the runs of steps and the speed it
+  really drives (:func:`evcalc.sizing.cycle_check.check_design`, ``with_driven``).
+
+With ``objective = "mass"`` or ``"cost"`` a fixed pack that falls short is reported by the
+pack step rather than as "no cell gives a feasible pack" for the motor (the verdict is the
+same).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from evcalc.findings import Finding, messages
+from evcalc.spec import Spec, parse_spec
+from evcalc.sweep.plan import BATCH_KEYS, Chunk, substituted, value_at
+from evcalc.sweep.rows import EMPTY, column_value, num, performance_figures, stability_margin
+from evcalc.units import WATT_HOUR
+
+if TYPE_CHECKING:
+    from evcalc.catalogue.arrays import CellArrays, MotorArrays
+    from evcalc.catalogue.models import CellEntry, MotorEntry
+    from evcalc.physics.cycle import Steps
+    from evcalc.pipeline import Design
+    from evcalc.sizing.pack import Pack
+
+
+@dataclass
+class _Group:
+    """What every batch chunk of one group shares, kept per process."""
+
+    spec: Spec
+    spec_file: str
+    extra: list[Path]
+    motor: MotorEntry
+    cell: CellEntry
+    motors: MotorArrays
+    cells: CellArrays
+    steps: Steps | None = None
+    pairs: dict[tuple[float, float], Design] = field(default_factory=dict)
+    packs: dict[tuple[float, float, int], _PackNeeds] = field(default_factory=dict)
+    windows: dict[int, tuple[float, float, float]] = field(default_factory=dict)
+
+
+class _PackNeeds(NamedTuple):
+    """What a pack of the group's cell with ``series`` in series must meet, for one (payload,
+    ratio): size_pack's figures that do not depend on the parallel count."""
+
+    pack: Pack
+    findings: tuple[Finding, ...]
+    """The findings that do not depend on the parallel count (the voltage window, a cell
+    without energy or current above the limit)."""
+
+
+_BY_PARALLEL = ("pack.terminal-voltage", "pack.curb-mass")
+"""Pack findings that depend on the parallel count, found per design instead."""
+_GROUPS: OrderedDict[str, _Group] = OrderedDict()
+_KEPT_GROUPS = 8
+_KEPT_PAIRS = 4096
+
+
+def _group(chunk: Chunk) -> _Group:
+    text = json.dumps([chunk.base, chunk.group, chunk.spec_file, chunk.catalogues], default=str)
+    key = hashlib.sha256(text.encode()).hexdigest()
+    found = _GROUPS.get(key)
+    if found is not None:
+        _GROUPS.move_to_end(key)
+        return found
+    from evcalc.catalogue.arrays import cell_arrays, motor_arrays
+    from evcalc.catalogue.loader import load_catalogue
+    from evcalc.pipeline import catalogue_files
+
+    spec = parse_spec(substituted(chunk.base, chunk.group), chunk.spec_file)
+    extra = [Path(f) for f in chunk.catalogues]
+    catalogue = load_catalogue(catalogue_files(spec, chunk.spec_file, extra))
+    assert isinstance(spec.powertrain.motor, str)
+    motor = catalogue.motor(spec.powertrain.motor, file=chunk.spec_file, key="powertrain.motor")
+    cell = catalogue.cell(spec.battery.cell, file=chunk.spec_file, key="battery.cell")
+    group = _Group(
+        spec, chunk.spec_file, extra, motor, cell, motor_arrays([motor]), cell_arrays([cell])
+    )
+    _GROUPS[key] = group
+    while len(_GROUPS) > _KEPT_GROUPS:
+        _GROUPS.popitem(last=False)
+    return group
+
+
+def _batch_inputs(chunk: Chunk, spec: Spec) -> dict[str, list[Any]]:
+    """The SI values of the batch keys for each item (the spec's own where not varied)."""
+    from evcalc.spec import Powertrain, Vehicle
+    from evcalc.validation import Q
+
+    def parser(model: type[Any], name: str) -> Q:
+        return next(m for m in model.model_fields[name].metadata if isinstance(m, Q))
+
+    defaults = {
+        "vehicle.payload": spec.vehicle.payload,
+        "powertrain.gear_ratio": spec.powertrain.gear_ratio,
+        "battery.series": spec.battery.series,
+        "battery.parallel": spec.battery.parallel,
+    }
+    parsers: dict[str, Any] = {
+        "vehicle.payload": parser(Vehicle, "payload")._parse,
+        "powertrain.gear_ratio": parser(Powertrain, "gear_ratio")._parse,
+        "battery.series": int,
+        "battery.parallel": int,
+    }
+    out: dict[str, list[Any]] = {}
+    for key in BATCH_KEYS:
+        if key in chunk.keys:
+            i = chunk.keys.index(key)
+            parse = parsers[key]
+            raw = [values[i] for _, values in chunk.items]
+            # the items share the plan's value objects: each object is parsed once (and each
+            # text once, whatever objects spell it)
+            by_text: dict[str, Any] = {}
+            by_object: dict[int, Any] = {}
+            for value in {id(v): v for v in raw}.values():
+                text = repr(value)
+                if text not in by_text:
+                    by_text[text] = parse(value)
+                by_object[id(value)] = by_text[text]
+            out[key] = list(map(by_object.__getitem__, map(id, raw)))
+        else:
+            out[key] = [defaults[key]] * len(chunk.items)
+    return out
+
+
+def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design]:
+    """The pipeline's stability, demand and motor steps for each (payload, ratio): each
+    payload's ratios in one pass."""
+    from evcalc.pipeline import designs_at_ratios
+
+    missing: dict[float, list[float]] = {}
+    for payload, ratio in keys:
+        if (payload, ratio) not in group.pairs:
+            missing.setdefault(payload, []).append(ratio)
+    if len(group.pairs) + sum(map(len, missing.values())) > _KEPT_PAIRS:
+        group.pairs.clear()
+        group.packs.clear()
+        missing = {}
+        for payload, ratio in keys:
+            missing.setdefault(payload, []).append(ratio)
+    s = group.spec
+    for payload, ratios in missing.items():
+        ratios = list(dict.fromkeys(ratios))
+        # the motor step judged on energy, as in a pipeline run with this motor fixed: the
+        # pack (and with it mass or cost) follows from the fixed cell and counts
+        spec = s.model_copy(
+            update={
+                "vehicle": s.vehicle.model_copy(update={"payload": payload}),
+                "powertrain": s.powertrain.model_copy(update={"objective": "energy"}),
+            }
+        )
+        designs = designs_at_ratios(spec, group.spec_file, ratios, group.extra)
+        for ratio, design in zip(ratios, designs, strict=True):
+            group.pairs[(payload, ratio)] = design
+    return [group.pairs[key] for key in keys]
+
+
+def _pack_needs(group: _Group, pair: Design, key: tuple[float, float], series: int) -> _PackNeeds:
+    found = group.packs.get((*key, series))
+    if found is not None:
+        return found
+    from evcalc.sizing.pack import energy_need, size_pack
+
+    choice = pair.motor
+    assert choice is not None and choice.motor is not None
+    spec = pair.spec.model_copy(
+        update={
+            "battery": pair.spec.battery.model_copy(update={"series": series, "parallel": "auto"})
+        }
+    )
+    need = energy_need(spec, pair.demand, choice.motor, choice.ratio, choice.cycle)
+    pack = size_pack(spec, pair.demand, group.cell, choice.motor, need, choice.cycle)
+    needs = _PackNeeds(pack, tuple(f for f in pack.findings if f.code not in _BY_PARALLEL))
+    group.packs[(*key, series)] = needs
+    return needs
+
+
+def fixed_pack_findings(
+    spec: Spec, needs: Pack, series_findings: tuple[Finding, ...], parallel: list[int]
+) -> tuple[list[list[Finding]], NDArray[np.float64]]:
+    """The pack step's findings for packs of ``parallel`` strings that the spec fixes, given
+    their needs sized with the parallel count left free; and the packs' masses. [kg]"""
+    from evcalc.physics import battery as bp
+    from evcalc.sizing.pack import count_findings, curb_mass_findings, labelled, sag_findings
+
+    cell, series = needs.cell, needs.series
+    counts = np.asarray(parallel, dtype=np.float64)
+    b = spec.battery
+    masses = np.asarray(bp.pack_mass(cell.mass, series, counts, b.pack_mass_factor))
+    peak, v_low = needs.peak_power, needs.voltage_low
+    sags = np.full(len(parallel), np.inf)
+    if peak > 0:
+        r_pack = bp.pack_resistance(cell.dc_resistance, series, counts)
+        sags = np.asarray(bp.terminal_voltage(v_low, r_pack, bp.pack_current(peak, v_low, r_pack)))
+    out = []
+    for k, n in enumerate(parallel):
+        found = [
+            *series_findings,
+            *count_findings(needs.n_energy, needs.n_current, needs.n_regen, n),
+        ]
+        if peak > 0:
+            found += sag_findings(peak, float(sags[k]), needs.voltage_limit, series, n)
+        if b.pack_in_curb_mass:
+            found += curb_mass_findings(float(masses[k]), spec.vehicle.curb_mass)
+        out.append(labelled(found, series, n, cell.id))
+    return out, masses
+
+
+def _scatter(values: list[Any], at: list[int], n: int) -> list[Any]:
+    """A column of ``n`` rows: ``values`` at the rows ``at``, None elsewhere."""
+    if len(at) == n:
+        return values
+    out: list[Any] = [None] * n
+    for k, i in enumerate(at):
+        out[i] = values[k]
+    return out
+
+
+def _cells(values: list[Any]) -> list[Any]:
+    """:func:`column_value` of each value (numbers and text are their own cells)."""
+    if set(map(type, values)) <= {int, float, str, bool, type(None)}:
+        return values
+    return [column_value(v) for v in values]
+
+
+def _finite(values: NDArray[np.float64]) -> list[float | None]:
+    """The values as floats, None where not finite (:func:`num` of each)."""
+    out: list[float | None] = values.tolist()
+    for k in np.flatnonzero(~np.isfinite(values)).tolist():
+        out[k] = None
+    return out
+
+
+def batch_columns(chunk: Chunk) -> dict[str, list[Any]]:
+    """The columns of a batch chunk's rows: what depends on the payload and ratio once per
+    distinct pair (each payload's ratios in one pass), the pack's needs once per (pair,
+    series), the figures of every design on arrays."""
+    from evcalc.physics import battery as bp
+
+    group = _group(chunk)
+    spec, cell, motor = group.spec, group.cell, group.motor
+    b = spec.battery
+    n = chunk.size
+    inputs = _batch_inputs(chunk, spec)
+    payload = np.asarray(inputs["vehicle.payload"], dtype=np.float64)
+    ratio = np.asarray(inputs["powertrain.gear_ratio"], dtype=np.float64)
+    series = np.fromiter(map(int, inputs["battery.series"]), dtype=np.int64, count=n)
+    parallel = np.fromiter(map(int, inputs["battery.parallel"]), dtype=np.int64, count=n)
+    # a pack not in the curb mass adds to the vehicle as the pipeline's mass closure does
+    pack_mass = np.asarray(bp.pack_mass(cell.mass, series, parallel, b.pack_mass_factor))
+    shifted = payload if b.pack_in_curb_mass else payload + pack_mass
+    # the distinct (payload, ratio) pairs in order of first appearance; each row's number
+    first: dict[tuple[float, float], int] = {}
+    of_pair = [
+        first.setdefault(k, len(first)) for k in zip(shifted.tolist(), ratio.tolist(), strict=True)
+    ]
+    keys = list(first)
+    pairs = _pair_designs(group, keys)
+
+    def spread(per_pair: list[Any]) -> list[Any]:
+        return list(map(per_pair.__getitem__, of_pair))
+
+    count = spec.powertrain.motor_count
+    group_values = {k: column_value(value_at(spec, k)) for k, _ in chunk.group}
+    columns: dict[str, list[Any]] = {"design": [index for index, _ in chunk.items]}
+    for key in chunk.keys:
+        in_batch = key in BATCH_KEYS
+        columns[key] = _cells(inputs[key]) if in_batch else [group_values.get(key)] * n
+    figures: dict[str, list[Any]] = {
+        "evaluated_by": ["batch"] * n,
+        "motor": [motor.id] * n,
+        "motor_count": [count] * n,
+        "gear_ratio": ratio.tolist(),
+        "cycle": spread([None if p.drive_cycle is None else p.drive_cycle.name for p in pairs]),
+        "mass_kg": spread([num(p.demand.mass.total) for p in pairs]),
+        "motor_mass_kg": [motor.mass * count] * n,
+        "stability_margin": spread([stability_margin(p) for p in pairs]),
+    }
+    # as in the pipeline, a pair whose motor step failed has no performance, pack or cycle
+    sized = [
+        p.motor is not None and p.motor.motor is not None and p.motor.ratio is not None
+        for p in pairs
+    ]
+    performance = [
+        performance_figures(p.performance) if ok and p.performance is not None else {}
+        for p, ok in zip(pairs, sized, strict=True)
+    ]
+    for name in ("accel_time_s", "top_speed_m_per_s", "accel_margin"):
+        figures[name] = spread([f.get(name) for f in performance])
+    rows = np.flatnonzero(np.array(spread(sized), dtype=bool))
+    more: dict[int, list[Finding]] = {}  # a row's findings after its pair's, in step order
+    if rows.size:
+        at = rows.tolist()
+        checked = _pack_columns(group, keys, pairs, of_pair, rows, ratio, series, parallel, more)
+        for name, values in checked.items():
+            figures[name] = _scatter(values, at, n)
+    reasons = [messages(p.findings) for p in pairs]
+    figures["reasons"] = spread(["; ".join(r) for r in reasons])
+    figures["feasible"] = spread([not r for r in reasons])
+    for i, found in more.items():
+        extra = messages(found)
+        if extra:
+            figures["reasons"][i] = "; ".join([*reasons[of_pair[i]], *extra])
+            figures["feasible"][i] = False
+    for name in EMPTY:
+        columns[name] = figures[name] if name in figures else [None] * n
+    return columns
+
+
+def _usable(group: _Group, series: int) -> tuple[float, float, float]:
+    """Per series count: the usable energy per string as the cycle check computes it, the
+    voltage limit, and the state of charge where the usable energy runs out. [J], [V], [-]"""
+    found = group.windows.get(series)
+    if found is not None:
+        return found
+    from evcalc.sizing.pack import soc_window, voltage_limit
+
+    cell, b = group.cell, group.spec.battery
+    window = group.motor.voltage_range
+    limit = voltage_limit(cell, series, window)
+    per_cell = cell.usable_energy(limit / series)
+    values = (
+        (b.usable_fraction * per_cell) * series,
+        limit,
+        soc_window(cell, series, window, b.usable_fraction)[1],
+    )
+    group.windows[series] = values
+    return values
+
+
+def _pack_columns(
+    group: _Group,
+    keys: list[tuple[float, float]],
+    designed: list[Design],
+    of_pair: list[int],
+    rows: NDArray[np.intp],
+    ratio: NDArray[np.float64],
+    series: NDArray[np.int64],
+    parallel: NDArray[np.int64],
+    more: dict[int, list[Finding]],
+) -> dict[str, list[Any]]:
+    """The pack and cycle figures of the chunk's ``rows`` whose motor step passed, a value
+    per row (``of_pair``: each row's pair), and the drive-cycle check of them all in one
+    batch; their pack and cycle findings go to ``more``. ``designed``: the pipeline's design
+    of each (payload, ratio) of ``keys``, in the order ``of_pair`` numbers them."""
+    from evcalc.physics import battery as bp
+    from evcalc.physics.cycle import steps
+    from evcalc.sizing.cycle_batch import KINDS, PackBatch, check_batch
+    from evcalc.sizing.cycle_check import design_batch, range_findings
+
+    spec, cell, motor = group.spec, group.cell, group.motor
+    count = spec.powertrain.motor_count
+    m = len(rows)
+    at = rows.tolist()
+    pair_rows = np.asarray(of_pair, dtype=np.intp)[rows]
+    s_rows, p_rows = series[rows], parallel[rows]
+    masses = np.empty(m)
+    # per row: the usable energy per string, the voltage limit, the state of charge where
+    # the usable energy runs out
+    windows = np.empty((3, m))
+    # the rows of one pair and series count (in row order) share their pack's needs
+    order = np.lexsort((s_rows, pair_rows))
+    u_sorted, s_sorted = pair_rows[order], s_rows[order]
+    change = (u_sorted[1:] != u_sorted[:-1]) | (s_sorted[1:] != s_sorted[:-1])
+    starts = [0, *(np.flatnonzero(change) + 1).tolist()]
+    for a, z in zip(starts, [*starts[1:], m], strict=True):
+        members = order[a:z]
+        u, s = int(u_sorted[a]), int(s_sorted[a])
+        needs = _pack_needs(group, designed[u], keys[u], s)
+        counts = p_rows[members].tolist()
+        found, group_masses = fixed_pack_findings(spec, needs.pack, needs.findings, counts)
+        masses[members] = group_masses
+        windows[:, members] = np.array(_usable(group, s))[:, None]
+        for k, i in enumerate(members.tolist()):
+            if found[k]:
+                more.setdefault(at[i], []).extend(found[k])
+    energy = np.asarray(bp.pack_energy(cell.voltage_nominal, cell.capacity, s_rows, p_rows))
+    cost: list[Any] = [None] * m
+    # as the pipeline's Python floats do: an overflow is inf, not a warning
+    with np.errstate(over="ignore", invalid="ignore"):
+        if cell.price_usd is not None and motor.price_usd is not None:
+            cost = (motor.price_usd * count + cell.price_usd * s_rows * p_rows).tolist()
+        out: dict[str, list[Any]] = {
+            "cell": [cell.id] * m,
+            "series": s_rows.tolist(),
+            "parallel": p_rows.tolist(),
+            "cells": (s_rows * p_rows).tolist(),
+            "pack_mass_kg": masses.tolist(),
+            "powertrain_mass_kg": (motor.mass * count + masses).tolist(),
+            "cost_usd": cost,
+            "pack_energy_wh": (energy / WATT_HOUR).tolist(),
+            "usable_energy_wh": (windows[0] * p_rows / WATT_HOUR).tolist(),
+            "voltage_nominal_v": (s_rows * cell.voltage_nominal).tolist(),
+        }
+
+    cycle = designed[int(pair_rows[0])].drive_cycle
+    assert cycle is not None
+    if group.steps is None:
+        group.steps = steps(cycle.time, cycle.speed, cycle.grade)
+    demand_masses = [p.demand.mass for p in designed]
+    designs = design_batch(
+        spec,
+        [demand_masses[u] for u in pair_rows.tolist()],
+        np.zeros(m, dtype=np.intp),
+        ratio[rows],
+        count,
+    )
+    packs = PackBatch(
+        cell=np.zeros(m, dtype=np.intp),
+        series=s_rows.astype(np.float64),
+        parallel=p_rows.astype(np.float64),
+        voltage_limit=windows[1],
+        soc_start=np.ones(m),
+        soc_low=windows[2],
+    )
+    result = check_batch(group.steps, designs, group.motors, packs, group.cells, workers=1)
+    distance, needed = result.distance, spec.requirements.range
+    violations = np.stack([result.violation_steps[kind] for kind in KINDS])
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        per_m = result.battery / distance if distance > 0 else np.zeros(m)
+        reaches = per_m > 0
+        reach = np.where(reaches, windows[0] * p_rows / np.where(reaches, per_m, 1.0), np.nan)
+        out["energy_wh_per_km"] = _finite(per_m * 1000 / WATT_HOUR) if distance > 0 else [None] * m
+        out["range_km"] = _finite(reach / 1000)
+        out["range_margin"] = (
+            [None] * m if needed is None or needed == 0 else _finite(reach / needed)
+        )
+        out["rms_torque_margin"] = _finite(result.rated_torque / result.rms_torque)
+    out["violation_steps"] = violations.sum(axis=0).tolist()
+    for k in np.flatnonzero(violations.any(axis=0)).tolist():
+        # the runs of steps, and the speed really driven, as the pipeline's cycle step finds
+        # them for this design alone
+        runs = _cycle_violations(group, designed[int(pair_rows[k])], int(s_rows[k]), int(p_rows[k]))
+        more.setdefault(at[k], []).extend(runs)
+    for k, distance_k in enumerate(reach.tolist()):
+        short = range_findings(None if np.isnan(distance_k) else distance_k, needed, cycle.name)
+        if short:
+            more.setdefault(at[k], []).extend(short)
+    return out
+
+
+def _cycle_violations(group: _Group, pair: Design, series: int, parallel: int) -> list[Finding]:
+    """The cycle step's violations for one design of the batch, as ``size`` finds them."""
+    from evcalc.sizing.cycle_check import check_design, with_driven
+
+    choice, cycle = pair.motor, pair.drive_cycle
+    assert choice is not None and choice.ratio is not None and cycle is not None
+    mass = pair.demand.mass
+    check = check_design(
+        pair.spec,
+        cycle,
+        mass,
+        group.motor,
+        choice.motor_count,
+        choice.ratio,
+        group.cell,
+        series,
+        parallel,
+    )
+    check = with_driven(
+        check,
+        pair.spec,
+        mass,
+        group.motor,
+        choice.motor_count,
+        choice.ratio,
+        lambda slope: pair.stability.traction_force(mass.total, slope),
+    )
+    return [v.finding for v in check.violations]
