@@ -1,0 +1,29 @@
+"""Findings: what the design steps conclude, as records (:mod:`evcalc.findings.record`),
+each code registered with the one function that writes its sentence (one module per step).
+"""
+
+from evcalc.findings import cycle, pack, stability
+from evcalc.findings.cycle import KIND_CODES
+from evcalc.findings.record import (
+    CODES,
+    Code,
+    Finding,
+    Sense,
+    Severity,
+    messages,
+    violations,
+)
+
+__all__ = [
+    "CODES",
+    "KIND_CODES",
+    "Code",
+    "Finding",
+    "Sense",
+    "Severity",
+    "cycle",
+    "messages",
+    "pack",
+    "stability",
+    "violations",
+]

@@ -1,0 +1,223 @@
+"""The sentences of the pack step's findings."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+from evcalc.findings.record import Finding, figure, writes
+
+# -- pack --------------------------------------------------------------------------------------
+
+
+def _pack(sentence: Callable[[Finding], str]) -> Callable[[Finding], str]:
+    """A pack sentence; for a pack the spec fixes, it names the pack first."""
+
+    def describe(f: Finding) -> str:
+        label = f.facts.get("fixed")
+        text = sentence(f)
+        return text if label is None else f"the {label} pack of {f.facts['cell']}: {text}"
+
+    return describe
+
+
+@writes(
+    "pack.max-voltage",
+    "pack",
+    "V",
+    "at most",
+    "battery.series",
+    "the full pack above the controller's maximum",
+)
+@_pack
+def _max_voltage(f: Finding) -> str:
+    return (
+        f"{f.facts['series']} in series reach {figure(f.value):.4g} V when full, above the "
+        f"controller's {figure(f.limit):.4g} V"
+    )
+
+
+@writes(
+    "pack.min-voltage",
+    "pack",
+    "V",
+    "at least",
+    "battery.series",
+    "the nominal pack voltage below the controller's minimum",
+)
+@_pack
+def _min_voltage(f: Finding) -> str:
+    return (
+        f"{f.facts['series']} in series give {figure(f.value):.4g} V nominal, below the "
+        f"controller's minimum {figure(f.limit):.4g} V"
+    )
+
+
+@writes(
+    "pack.controller-minimum",
+    "pack",
+    "V",
+    "at least",
+    "powertrain.motor",
+    "the controller's minimum above the cells' cut-off",
+    severity="warning",
+)
+def _controller_minimum(f: Finding) -> str:
+    series, minimum = f.facts["series"], figure(f.limit)
+    return (
+        f"the controller's minimum {minimum:.4g} V ({minimum / series:.3g} V per cell) lies "
+        f"above the cells' {f.facts['cell_cutoff']:.3g} V cut-off ({figure(f.value):.4g} V): the "
+        "energy below it is not usable and is not counted"
+    )
+
+
+@writes(
+    "pack.no-energy",
+    "pack",
+    "V",
+    None,
+    "battery.cell",
+    "the cells hold no energy above the voltage limit",
+)
+@_pack
+def _no_energy(f: Finding) -> str:
+    return (
+        f"the cells hold no energy above the {figure(f.limit):.4g} V limit "
+        f"({f.facts['cutoff']:.3g} V per cell): their open-circuit voltage never exceeds it"
+    )
+
+
+@writes(
+    "pack.no-current",
+    "pack",
+    "V",
+    "at least",
+    "battery.usable_fraction",
+    "no current at the end of the usable range",
+)
+@_pack
+def _no_current(f: Finding) -> str:
+    return (
+        f"at the end of the usable range the open-circuit voltage ({figure(f.value):.4g} V) is "
+        f"at the {figure(f.limit):.4g} V limit: no current can be drawn; lower "
+        "battery.usable_fraction to keep a reserve"
+    )
+
+
+def _strings(what: str) -> Callable[[Finding], str]:
+    def describe(f: Finding) -> str:
+        return (
+            f"{what} needs {figure(f.limit):.0f} in parallel, the spec fixes {figure(f.value):.0f}"
+        )
+
+    return _pack(describe)
+
+
+writes(
+    "pack.energy",
+    "pack",
+    "",
+    "at least",
+    "battery.parallel",
+    "fewer strings than the range needs",
+)(_strings("energy"))
+writes(
+    "pack.peak-current",
+    "pack",
+    "",
+    "at least",
+    "battery.parallel",
+    "fewer strings than the peak current needs",
+)(_strings("peak current"))
+writes(
+    "pack.regen-current",
+    "pack",
+    "",
+    "at least",
+    "battery.parallel",
+    "fewer strings than the regen current needs",
+)(_strings("regen current"))
+
+
+@writes(
+    "pack.terminal-voltage",
+    "pack",
+    "V",
+    "at least",
+    "battery.parallel",
+    "the terminal voltage under the peak below the limit",
+)
+@_pack
+def _sag(f: Finding) -> str:
+    peak = f.facts["peak_power"] / 1000
+    sag = figure(f.value)
+    if math.isfinite(sag):
+        return (
+            f"at peak power ({peak:.4g} kW) and the end of the usable range the terminal "
+            f"voltage sags to {sag:.4g} V, below the {figure(f.limit):.4g} V limit"
+        )
+    return (
+        f"{f.facts['series']}s{f.facts['parallel']}p cannot deliver the peak {peak:.4g} kW at "
+        "the end of the usable range at any current"
+    )
+
+
+@writes(
+    "pack.curb-mass",
+    "pack",
+    "kg",
+    "at most",
+    "battery.pack_in_curb_mass",
+    "the pack weighs as much as the curb mass said to include it",
+)
+@_pack
+def _curb_mass(f: Finding) -> str:
+    return (
+        f"the pack ({figure(f.value):.4g} kg) weighs as much as the curb mass "
+        f"({figure(f.limit):.4g} kg) said to include it; set battery.pack_in_curb_mass = false to "
+        "add it instead"
+    )
+
+
+@writes(
+    "pack.none-feasible",
+    "pack",
+    "",
+    None,
+    "battery.cell",
+    "no cell gives a feasible pack",
+)
+def _no_pack(f: Finding) -> str:
+    shown = "; ".join(f"{cell}: {why}" for cell, why in f.facts["closest"])
+    return f"no cell gives a feasible pack ({shown})"
+
+
+@writes(
+    "pack.mass-closure-diverges",
+    "pack",
+    "kg",
+    None,
+    "battery.pack_in_curb_mass",
+    "the pack cannot carry its own mass",
+)
+def _diverges(f: Finding) -> str:
+    return (
+        f"mass closure diverges: each kg of pack needs {f.facts['slope']:.3g} kg more pack "
+        f"({figure(f.value):.4g} kg in, {f.facts['mass_out']:.4g} kg out), so the pack cannot "
+        "carry itself; a lighter or denser cell, or a shorter range, would help"
+    )
+
+
+@writes(
+    "pack.mass-closure-unsettled",
+    "pack",
+    "kg",
+    None,
+    "battery.pack_in_curb_mass",
+    "the mass closure did not settle",
+)
+def _unsettled(f: Finding) -> str:
+    return (
+        f"mass closure did not settle in {f.facts['iterations']} iterations (pack mass "
+        f"{figure(f.value):.4g} kg in, {f.facts['mass_out']:.4g} kg out)"
+    )

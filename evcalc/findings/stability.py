@@ -1,0 +1,158 @@
+"""The sentences of the stability, demand and motor steps' findings."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+from evcalc.findings.record import Finding, figure, writes
+from evcalc.units import KMH
+
+# -- stability ---------------------------------------------------------------------------------
+
+_FIXES = {
+    "traction": "more friction, more weight on the driven axle, or all-wheel drive",
+    "wheelie": "a lower or more forward CG, or a longer wheelbase",
+    "tipping": "a lower or more forward CG",
+    "rollover": "a wider track or a lower CG",
+    "slide": "grippier tyres or a gentler requirement",
+}
+
+
+def _beyond_limit(words: str, unit: str, scale: str | None = None) -> Callable[[Finding], str]:
+    """A requirement beyond a stability limit, in ``unit`` (the figures divided by the fact
+    ``scale`` when given), with what would help."""
+
+    def describe(f: Finding) -> str:
+        by = f.facts["limited_by"]
+        divide = 1.0 if scale is None else f.facts[scale]
+        need, limit = figure(f.value) / divide, figure(f.limit) / divide
+        margin = figure(f.margin)
+        fix = _FIXES.get(by.split(" ")[0], "a gentler requirement")
+        shown = f" {unit}" if unit else ""
+        return (
+            f"{words} needs {need:.3g}{shown} but {by} limits it to {limit:.3g}{shown} "
+            f"(margin {margin:.2f}); try {fix}"
+        )
+
+    return describe
+
+
+writes(
+    "stability.acceleration",
+    "stability",
+    "m/s^2",
+    "at most",
+    "requirements.acceleration",
+    "the required acceleration beyond the tyres or the wheelie",
+)(_beyond_limit("the required acceleration", "m/s^2"))
+writes(
+    "stability.hill-start",
+    "stability",
+    "m/s^2",
+    "at most",
+    "requirements.hill_start",
+    "the hill start beyond the tyres",
+)(_beyond_limit("the required hill start", "m/s^2"))
+writes(
+    "stability.grade",
+    "stability",
+    "",
+    "at most",
+    "requirements.grade",
+    "the grade beyond traction or tipping",
+)(_beyond_limit("the required grade", ""))
+writes(
+    "stability.lateral",
+    "stability",
+    "m/s^2",
+    "at most",
+    "requirements.turn",
+    "the turn beyond rollover or slide",
+)(_beyond_limit("the required turn", "g", scale="gravity"))
+
+
+# -- demand ------------------------------------------------------------------------------------
+
+
+@writes(
+    "demand.acceleration-unreachable",
+    "demand",
+    "s",
+    "at most",
+    "requirements.acceleration",
+    "no motor power reaches the target speed in time",
+)
+def _unreachable(f: Finding) -> str:
+    return (
+        f"no motor power below 1 GW reaches {f.facts['to'] / KMH:.0f} km/h in "
+        f"{figure(f.limit):g} s: the traction-limited launch and the road load leave too little "
+        "force; relax the requirement"
+    )
+
+
+# -- motor -------------------------------------------------------------------------------------
+
+
+@writes(
+    "motor.none-feasible",
+    "motor",
+    "",
+    None,
+    "powertrain.motor",
+    "no catalogue motor meets the demand",
+)
+def _no_motor(f: Finding) -> str:
+    shown = "; ".join(f"{motor}: {why}" for motor, why in f.facts["closest"])
+    return (
+        f"no catalogue motor meets the demand ({f.facts['judged']} judged; {shown}); "
+        "add a motor with --catalogue, use motor_count > 1, or relax the requirements"
+    )
+
+
+@writes(
+    "motor.top-speed",
+    "motor",
+    "m/s",
+    "at least",
+    "requirements.top_speed",
+    "the chosen motor sustains less than the top speed",
+)
+def _top_speed(f: Finding) -> str:
+    return (
+        f"the chosen motor sustains only {figure(f.value) / KMH:.4g} km/h on the flat "
+        f"(needs {figure(f.limit) / KMH:.4g} km/h)"
+    )
+
+
+@writes(
+    "motor.grade-speed",
+    "motor",
+    "m/s",
+    "at least",
+    "requirements.grade",
+    "the chosen motor climbs the grade slower than required",
+)
+def _grade_speed(f: Finding) -> str:
+    return (
+        f"the chosen motor sustains the grade at only {figure(f.value) / KMH:.4g} km/h "
+        f"(needs {figure(f.limit) / KMH:.4g} km/h)"
+    )
+
+
+@writes(
+    "motor.acceleration-time",
+    "motor",
+    "s",
+    "at most",
+    "requirements.acceleration",
+    "the chosen motor reaches the target speed too late",
+)
+def _accel_time(f: Finding) -> str:
+    time = figure(f.value)
+    needs = (
+        f"needs {time:.3g} s to"
+        if math.isfinite(time)
+        else "never reaches"  # the road load outgrows the motor's force on the way
+    )
+    return f"the chosen motor {needs} the target speed (allowed {figure(f.limit):.3g} s)"
