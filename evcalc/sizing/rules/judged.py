@@ -1,0 +1,116 @@
+"""What a rule's evaluator gives (a judgement, a skip, or blocked by an earlier step), and
+what the evaluators share: the design they read and the number formats of their messages."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Literal, NamedTuple, Protocol
+
+from evcalc.findings import Finding, violations
+
+if TYPE_CHECKING:
+    from evcalc.cycles import Cycle
+    from evcalc.sizing.cycle_check import CycleCheck
+    from evcalc.sizing.demand import Demand
+    from evcalc.sizing.motor_fit import Performance
+    from evcalc.sizing.motor_select import MotorChoice
+    from evcalc.sizing.pack import Pack
+    from evcalc.sizing.stability import Margin, Stability
+    from evcalc.spec import Spec
+
+Sense = Literal["at most", "at least"]
+
+
+class DesignResults(Protocol):
+    """What the rules read of a design (the pipeline's ``Design``)."""
+
+    spec: Spec
+    demand: Demand
+    stability: Stability
+    margins: dict[str, Margin]
+    steps: tuple[str, ...]
+    findings_by_step: dict[str, list[Finding]]
+    motor: MotorChoice | None
+    performance: Performance | None
+    pack: Pack | None
+    cycle: CycleCheck | None
+    drive_cycle: Cycle | None
+
+    @property
+    def findings(self) -> list[Finding]: ...
+
+    @property
+    def reasons(self) -> list[str]: ...
+
+
+class Judged(NamedTuple):
+    """What an evaluator found: the figures compared and the words for them."""
+
+    value: float | None
+    limit: float | None
+    unit: str
+    sense: Sense
+    text: str
+    owns: tuple[Finding, ...] = ()
+    failure: str | None = None
+    """The message when the requirement itself is not met (margin below 1)."""
+    slack: float = 1e-9
+    """Relative slack on the minimum margin (the step's own tolerance)."""
+
+
+def stated(
+    value: float | None,
+    limit: float | None,
+    unit: str,
+    sense: Sense,
+    text: str,
+    owns: tuple[Finding, ...],
+    slack: float = 1e-9,
+) -> Judged:
+    """A rule whose failure is stated by the step that owns it: its first finding's sentence
+    is the message when the requirement is not met."""
+    failure = owns[0].message if owns else None
+    return Judged(value, limit, unit, sense, text, owns=owns, failure=failure, slack=slack)
+
+
+class Skip(NamedTuple):
+    reason: str
+
+
+class Blocked(NamedTuple):
+    reason: str
+    owns: tuple[Finding, ...]
+
+
+Outcome = Judged | Skip | Blocked
+Owned = tuple[Finding, ...]
+Evaluator = Callable[["Context", "float | None", Owned], Outcome]
+ORDER = ("demand", "motor", "pack", "cycle")
+
+
+class Context:
+    """The design and what several rules share (the cycle's traces and step durations)."""
+
+    def __init__(self, design: DesignResults) -> None:
+        self.d = design
+        self.spec = design.spec
+
+    def blocked(self, upto: str) -> Blocked:
+        """The violations of the first step up to ``upto`` that found the design infeasible."""
+        for step in ORDER[: ORDER.index(upto) + 1]:
+            found = violations(self.d.findings_by_step.get(step) or [])
+            if found:
+                return Blocked(
+                    f"cannot be judged: the {step} step found the design infeasible: "
+                    + "; ".join(f.message for f in found),
+                    tuple(found),
+                )
+        return Blocked(f"cannot be judged: the {upto} step gave no result", ())
+
+
+def fmt(x: float, digits: int = 4) -> str:
+    return f"{x:.{digits}g}" if abs(x) < 10**digits else f"{x:,.0f}"
+
+
+def at_time(t: float) -> str:
+    return f"at {t:.0f} s"

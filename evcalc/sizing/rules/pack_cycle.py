@@ -1,0 +1,346 @@
+"""The evaluators of the pack, cycle and mass rules."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from evcalc.sizing.rules.judged import (
+    Blocked,
+    Context,
+    Evaluator,
+    Judged,
+    Outcome,
+    Owned,
+    Skip,
+    at_time,
+    fmt,
+    stated,
+)
+from evcalc.sizing.rules.stability_motor import cycle_check
+from evcalc.units import KMH
+
+if TYPE_CHECKING:
+    from evcalc.sizing.cycle_check import CycleCheck
+    from evcalc.sizing.pack import Pack
+
+
+# -- the pack ----------------------------------------------------------------------------------
+
+
+def _pack(ctx: Context) -> Pack | Blocked:
+    return ctx.d.pack if ctx.d.pack is not None else ctx.blocked("pack")
+
+
+def _pack_traces(ctx: Context) -> tuple[CycleCheck, np.ndarray, np.ndarray] | None:
+    """The cycle check and its step-end times when it ran with the pack."""
+    c = ctx.d.cycle
+    if c is None or c.result.traces is None or ctx.d.pack is None:
+        return None
+    tr = c.result.traces
+    if not np.isfinite(tr.low_cell_current[0]).any():
+        return None
+    return c, tr.time[0], tr.low_cell_current[0]
+
+
+def _cell_current(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    p = _pack(ctx)
+    if isinstance(p, Blocked):
+        return p
+    peak_kind = p.peak_limit_kind.split(" ")[0]
+    found = [
+        (
+            p.peak_cell_current,
+            p.peak_limit_current,
+            f"at the design's peak ({fmt(p.peak_power / 1000, 3)} kW), {peak_kind} limit",
+        )
+    ]
+    cycle = _pack_traces(ctx)
+    if cycle is not None:
+        c, end, current = cycle
+        assert c.result.traces is not None
+        limits = c.result.traces.cell_current_limit[0]
+        drawn = np.flatnonzero(np.isfinite(current) & (current > 0))
+        if drawn.size:
+            # the step nearest its limit; never divided by a current that may be subnormal
+            i = int(drawn[np.argmax(current[drawn] / limits[drawn])])
+            kind = "continuous" if limits[i] == p.cell.max_discharge_current else "pulse"
+            found.append(
+                (
+                    float(current[i]),
+                    float(limits[i]),
+                    f"on {c.cycle.name} {at_time(float(end[i]))}, {kind} limit",
+                )
+            )
+    value, limit, where = max(found, key=lambda f: f[0] / f[1] if f[1] > 0 else math.inf)
+    return Judged(
+        value,
+        limit,
+        "A",
+        "at most",
+        f"{fmt(value, 3)} A per cell {where} {fmt(limit, 3)} A (at the end of the usable "
+        f"range, {p.cell.id}, {p.series}s{p.parallel}p)",
+        owns=owned,
+    )
+
+
+def _c_rate(ctx: Context, limit: float | None, owned: Owned) -> Outcome:
+    p = _pack(ctx)
+    if isinstance(p, Blocked):
+        return p
+    assert limit is not None
+    return Judged(
+        p.peak_c_rate,
+        limit,
+        "C",
+        "at most",
+        f"peak discharge {fmt(p.peak_c_rate, 3)} C ({fmt(p.peak_current, 4)} A from "
+        f"{p.series}s{p.parallel}p); ceiling {fmt(limit, 3)} C",
+        failure=f"peak discharge {fmt(p.peak_c_rate, 3)} C from {p.series}s{p.parallel}p of "
+        f"{p.cell.id}, above the {fmt(limit, 3)} C ceiling: more cells in parallel, or cells of "
+        "more capacity",
+    )
+
+
+def _terminal_voltage(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    p = _pack(ctx)
+    if isinstance(p, Blocked):
+        return p
+    window = p.window
+    floor = (
+        "the controller's minimum"
+        if window is not None and window[0] >= p.series * p.cell.voltage_min
+        else "the cells' cut-off"
+    )
+    if not math.isfinite(p.sag_voltage):
+        return Judged(
+            None,
+            p.voltage_limit,
+            "V",
+            "at least",
+            f"the {p.series}s{p.parallel}p pack cannot deliver the design's peak "
+            f"({fmt(p.peak_power / 1000, 3)} kW) at the end of the usable range",
+            owns=owned,
+        )
+    found = [(p.sag_voltage, f"under the design's peak ({fmt(p.peak_power / 1000, 3)} kW)")]
+    cycle = _pack_traces(ctx)
+    if cycle is not None:
+        c, end, _current = cycle
+        assert c.result.traces is not None
+        volts = c.result.traces.low_terminal_voltage[0]
+        finite = np.flatnonzero(np.isfinite(volts))
+        if finite.size:
+            i = int(finite[np.argmin(volts[finite])])
+            found.append((float(volts[i]), f"on {c.cycle.name} {at_time(float(end[i]))}"))
+    value, where = min(found)
+    return Judged(
+        value,
+        p.voltage_limit,
+        "V",
+        "at least",
+        f"the terminal voltage sags to {fmt(value)} V {where} at the end of the usable range; "
+        f"{floor} is {fmt(p.voltage_limit)} V",
+        owns=owned,
+    )
+
+
+def _max_voltage(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    p = _pack(ctx)
+    if isinstance(p, Blocked):
+        return p
+    if p.window is None:
+        return Skip("the motor's controller gives no voltage window")
+    return Judged(
+        p.voltage_max,
+        p.window[1],
+        "V",
+        "at most",
+        owns=owned,
+        text=f"the full {p.series}s pack reaches {fmt(p.voltage_max)} V; the controller "
+        f"accepts up to {fmt(p.window[1])} V",
+    )
+
+
+def _regen_current(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    p = _pack(ctx)
+    if isinstance(p, Blocked):
+        return p
+    limit = p.cell.max_charge_current * p.parallel
+    if p.regen_current <= 0:
+        motor = ctx.d.motor.motor if ctx.d.motor is not None else None
+        why = (
+            "the motor cannot regenerate"
+            if motor is not None and not motor.regenerative
+            else "no regenerative braking (powertrain.regen = 0 or the cycle never brakes)"
+        )
+        return Judged(0.0, limit, "A", "at most", f"no regen current: {why}")
+    return Judged(
+        p.regen_current,
+        limit,
+        "A",
+        "at most",
+        owns=owned,
+        text=f"{fmt(p.regen_current)} A fed back at the peak regeneration "
+        f"({fmt(p.regen_power / 1000, 3)} kW); the cells take {fmt(limit)} A "
+        f"({fmt(p.cell.max_charge_current, 3)} A x {p.parallel})",
+    )
+
+
+# -- the cycle ---------------------------------------------------------------------------------
+
+
+def _range(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    need = ctx.spec.requirements.range
+    if need is None:
+        return Skip("no requirements.range in the spec")
+    c = cycle_check(ctx)
+    if isinstance(c, Blocked):
+        return c
+    if ctx.d.pack is None:
+        return ctx.blocked("pack")
+    if c.range is None:
+        return Judged(
+            None,
+            need / 1000,
+            "km",
+            "at least",
+            f"no range on {c.cycle.name}: the pack holds no usable energy or the cycle draws none",
+            owns=owned,
+        )
+    return stated(
+        c.range / 1000,
+        need / 1000,
+        "km",
+        "at least",
+        f"{fmt(c.range / 1000)} km on {c.cycle.name}; {fmt(need / 1000)} km required",
+        owned,
+    )
+
+
+def _soc(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    c = cycle_check(ctx)
+    if isinstance(c, Blocked):
+        return c
+    if ctx.d.pack is None or c.soc_low is None:
+        return ctx.blocked("pack")
+    assert c.result.traces is not None
+    soc = c.result.traces.soc[0]
+    finite = np.flatnonzero(np.isfinite(soc))
+    if finite.size == 0:
+        return Skip("the cycle check ran without the pack")
+    i = int(finite[np.argmin(soc[finite])])
+    lowest, floor = float(soc[i]) * 100, c.soc_low * 100
+    return stated(
+        lowest,
+        floor,
+        "%",
+        "at least",
+        f"one {c.cycle.name} from full leaves {fmt(lowest, 3)} % state of charge at its lowest; "
+        f"the usable range ends at {fmt(floor, 3)} %",
+        owned,
+    )
+
+
+def _trace(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    c = cycle_check(ctx)
+    if isinstance(c, Blocked):
+        return c
+    behind = [v for v in c.violations if v.kind == "trace"]
+    tolerance = behind[0].limit if behind else 2.0
+    if c.driven is None:
+        return Judged(
+            0.0, tolerance, "km/h", "at most", f"follows {c.cycle.name}: never short of torque"
+        )
+    worst = float(np.max(c.driven.shortfall)) / KMH
+    return Judged(
+        worst,
+        tolerance,
+        "km/h",
+        "at most",
+        f"falls up to {fmt(worst, 3)} km/h behind {c.cycle.name}; "
+        f"{fmt(tolerance, 3)} km/h tolerated",
+        owns=owned,
+        failure=None if not owned else f"{owned[0].message} ({len(owned)} stretch(es) in all)",
+    )
+
+
+# -- mass --------------------------------------------------------------------------------------
+
+
+def _gross(ctx: Context, limit: float | None, owned: Owned) -> Outcome:
+    if limit is None:
+        return Skip("no limit given in [rules]")
+    m = ctx.d.demand.mass
+    pack = f" + pack {fmt(m.pack)} kg" if m.pack else ""
+    return Judged(
+        m.total,
+        limit,
+        "kg",
+        "at most",
+        f"{fmt(m.total)} kg (curb {fmt(m.curb)} kg + payload {fmt(m.payload)} kg{pack}); "
+        f"limit {fmt(limit)} kg",
+        failure=f"gross mass {fmt(m.total)} kg (curb {fmt(m.curb)} kg + payload "
+        f"{fmt(m.payload)} kg{pack}) is {fmt(m.total - limit)} kg above the {fmt(limit)} kg "
+        "limit: lower the payload or the curb mass",
+    )
+
+
+def _pack_share(ctx: Context, limit: float | None, owned: Owned) -> Outcome:
+    if limit is None:
+        return Skip("no limit given in [rules]")
+    p = _pack(ctx)
+    if isinstance(p, Blocked):
+        return p
+    total = ctx.d.demand.mass.total
+    share = p.mass / total * 100
+    return Judged(
+        share,
+        limit * 100,
+        "%",
+        "at most",
+        f"the pack's {fmt(p.mass)} kg is {fmt(share, 3)} % of {fmt(total)} kg; "
+        f"limit {fmt(limit * 100, 3)} %",
+        failure=f"the pack ({fmt(p.mass)} kg) is {fmt(share, 3)} % of the total mass, above "
+        f"the {fmt(limit * 100, 3)} % limit: a lighter cell, or less range",
+    )
+
+
+def _axle(index: int, name: str) -> Evaluator:
+    def judge(ctx: Context, limit: float | None, owned: Owned) -> Outcome:
+        if limit is None:
+            return Skip("no limit given in [rules]")
+        loads = ctx.d.stability.axle_loads
+        if loads is None:
+            return Skip("no axle loads: the stability step had no mass")
+        load = loads[index] / ctx.d.stability.geometry.gravity
+        return Judged(
+            load,
+            limit,
+            "kg",
+            "at most",
+            f"{name} axle carries {fmt(load)} kg at rest at {fmt(ctx.d.demand.mass.total)} kg; "
+            f"rating {fmt(limit)} kg",
+            failure=f"the {name} axle carries {fmt(load)} kg at rest, {fmt(load - limit)} kg "
+            f"above its {fmt(limit)} kg rating: move the load (the CG) or lower the payload",
+        )
+
+    return judge
+
+
+EVALUATORS: dict[str, Evaluator] = {
+    "pack.cell-current": _cell_current,
+    "pack.c-rate": _c_rate,
+    "pack.terminal-voltage": _terminal_voltage,
+    "pack.max-voltage": _max_voltage,
+    "pack.regen-current": _regen_current,
+    "range": _range,
+    "cycle.soc": _soc,
+    "cycle.trace": _trace,
+    "mass.gross": _gross,
+    "mass.pack-share": _pack_share,
+    "mass.front-axle": _axle(0, "front"),
+    "mass.rear-axle": _axle(1, "rear"),
+}
+"""The evaluator of each of these rules, by rule id."""

@@ -1,0 +1,269 @@
+"""The evaluators of the stability and motor rules: the stability margins, braking, the
+motor's performance, and the motor on the drive cycle."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from evcalc.sizing.rules.judged import (
+    Blocked,
+    Context,
+    Evaluator,
+    Judged,
+    Outcome,
+    Owned,
+    Sense,
+    Skip,
+    at_time,
+    fmt,
+    stated,
+)
+from evcalc.units import KMH, RPM
+
+if TYPE_CHECKING:
+    from evcalc.sizing.cycle_check import CycleCheck
+    from evcalc.sizing.motor_fit import Performance
+
+
+# -- stability ---------------------------------------------------------------------------------
+
+
+def _stability_margin(name: str, requirement: str) -> Evaluator:
+    def judge(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+        m = ctx.d.margins.get(name)
+        if m is None:
+            return Skip(f"no requirements.{requirement} in the spec")
+        scale, unit = (100.0, "%") if m.unit == "" else (1.0, m.unit)
+        need, limit = m.need * scale, m.limit * scale
+        return stated(
+            need,
+            limit,
+            unit,
+            "at most",
+            f"needs {fmt(need, 3)} {unit}; {m.limited_by} limits it to {fmt(limit, 3)} {unit}",
+            owned,
+        )
+
+    return judge
+
+
+def _braking(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    d = ctx.d
+    if d.cycle is not None and d.cycle.result.traces is not None:
+        cycle = d.cycle.cycle
+        accel, end = d.cycle.result.traces.acceleration[0], d.cycle.result.traces.time[0]
+    elif d.drive_cycle is not None:
+        from evcalc.physics.cycle import steps
+
+        cycle = d.drive_cycle
+        st = steps(cycle.time, cycle.speed, cycle.grade)
+        accel, end = st.acceleration, st.end
+    else:
+        return Skip("no drive cycle in this command (evcalc size and check have one)")
+    i = int(np.argmin(accel))
+    decel = max(-float(accel[i]), 0.0)
+    s = d.stability
+    return Judged(
+        decel,
+        s.brake_limit,
+        "m/s^2",
+        "at most",
+        f"{cycle.name} brakes at up to {fmt(decel, 3)} m/s^2 ({at_time(float(end[i]))}); "
+        f"{s.brake_limited_by} limits braking to {fmt(s.brake_limit, 3)} m/s^2",
+        failure=f"{cycle.name} brakes at {fmt(decel, 3)} m/s^2 ({at_time(float(end[i]))}), beyond "
+        f"the {fmt(s.brake_limit, 3)} m/s^2 that {s.brake_limited_by} allows; try all-wheel "
+        "braking, grippier tyres, a lower CG, or a gentler cycle",
+    )
+
+
+# -- the motor's performance -------------------------------------------------------------------
+
+
+def _motor_figure(
+    pick: Callable[[Performance], tuple[float | None, float | None]],
+    unit: str,
+    sense: Sense,
+    text: Callable[[float, float], str],
+    missing: str = "",
+) -> Evaluator:
+    """A rule on one figure of the chosen motor's performance.
+
+    ``pick`` gives the figure and its requirement in ``unit`` (either None: the spec asks
+    nothing, skipped for ``missing``); ``text`` words the two figures.
+    """
+
+    def judge(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+        perf = ctx.d.performance
+        if perf is None:
+            return ctx.blocked("motor")
+        value, needed = pick(perf)
+        if value is None or needed is None:
+            return Skip(missing)
+        return stated(
+            value,
+            needed,
+            unit,
+            sense,
+            text(value, needed),
+            owned,
+            slack=1e-3,  # shortfalls' 0.1 % for the integration grids
+        )
+
+    return judge
+
+
+def _kmh(speed: float | None) -> float | None:
+    return None if speed is None else speed / KMH
+
+
+_top_speed = _motor_figure(
+    # a sustained requirement: judged on the continuous envelope when known
+    lambda p: (
+        _kmh(p.top_speed if p.sustained_top_speed is None else p.sustained_top_speed),
+        _kmh(p.top_speed_needed),
+    ),
+    "km/h",
+    "at least",
+    lambda top, need: f"the motor sustains {fmt(top)} km/h on the flat; {fmt(need)} km/h required",
+)
+_grade_speed = _motor_figure(
+    lambda p: (_kmh(p.grade_speed), _kmh(p.grade_speed_needed)),
+    "km/h",
+    "at least",
+    lambda speed, need: (
+        f"the motor sustains the grade at {fmt(speed)} km/h; {fmt(need)} km/h required"
+    ),
+    missing="no requirements.grade in the spec",
+)
+_accel_time = _motor_figure(
+    lambda p: (p.accel_time, p.accel_time_needed),
+    "s",
+    "at most",
+    lambda time, allowed: (
+        f"the motor reaches the target speed in {fmt(time, 3)} s; {fmt(allowed, 3)} s allowed"
+    ),
+    missing="no 0-to-v requirement (requirements.acceleration = { to, time })",
+)
+
+
+# -- the motor on the cycle --------------------------------------------------------------------
+
+
+def cycle_check(ctx: Context) -> CycleCheck | Blocked:
+    c = ctx.d.cycle
+    if c is None or c.result.traces is None:
+        return ctx.blocked("cycle")
+    return c
+
+
+def _peak_torque(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    c = cycle_check(ctx)
+    if isinstance(c, Blocked):
+        return c
+    tr = c.result.traces
+    assert tr is not None
+    # what the cycle asks of the motor (what it delivers never exceeds its envelope)
+    torque, available = tr.demanded_torque[0], tr.peak_torque[0]
+    driving = np.flatnonzero(torque > 1e-12)
+    if driving.size == 0:
+        return Judged(0.0, None, "N m", "at most", f"the motor never drives on {c.cycle.name}")
+    i = int(driving[np.argmin(available[driving] / torque[driving])])
+    speed = float(tr.motor_speed[0][i]) / RPM
+    return Judged(
+        float(torque[i]),
+        float(available[i]),
+        "N m",
+        "at most",
+        f"{fmt(float(torque[i]))} N m needed on {c.cycle.name} {at_time(float(tr.time[0][i]))} "
+        f"at {fmt(speed)} rpm; the peak envelope gives {fmt(float(available[i]))} N m there",
+        owns=owned,
+        failure=None if not owned else f"{owned[0].message} ({len(owned)} stretch(es) in all)",
+    )
+
+
+def _max_speed(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    from evcalc.sizing.cycle_batch import SPEED_TOLERANCE
+
+    c = cycle_check(ctx)
+    if isinstance(c, Blocked):
+        return c
+    tr = c.result.traces
+    choice = ctx.d.motor
+    assert tr is not None and choice is not None and choice.motor is not None
+    speed = tr.motor_speed[0]
+    i = int(np.argmax(speed))
+    top, limit = float(speed[i]) / RPM, choice.motor.max_speed / RPM
+    return stated(
+        top,
+        limit,
+        "rpm",
+        "at most",
+        f"the motor turns at up to {fmt(top, 5)} rpm on {c.cycle.name} "
+        f"({at_time(float(tr.time[0][i]))}); its maximum is {fmt(limit, 5)} rpm",
+        owned,
+        slack=SPEED_TOLERANCE,
+    )
+
+
+def _rms_torque(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    c = cycle_check(ctx)
+    if isinstance(c, Blocked):
+        return c
+    rms, rated = float(c.result.rms_torque[0]), float(c.result.rated_torque[0])
+    return stated(
+        rms,
+        rated,
+        "N m",
+        "at most",
+        f"RMS torque {fmt(rms)} N m over {c.cycle.name}; continuous rating {fmt(rated)} N m",
+        owned,
+    )
+
+
+def _continuous_share(ctx: Context, limit: float | None, owned: Owned) -> Outcome:
+    c = cycle_check(ctx)
+    if isinstance(c, Blocked):
+        return c
+    from evcalc.sizing.cycle_batch import SPEED_TOLERANCE
+
+    tr = c.result.traces
+    choice = ctx.d.motor
+    assert tr is not None and limit is not None and choice is not None and choice.motor
+    dt = np.diff(np.asarray(c.cycle.time, dtype=np.float64))
+    asked = np.maximum(tr.demanded_torque[0], np.abs(tr.motor_torque[0]))  # braking: delivered
+    within = (asked <= tr.continuous_torque[0] * (1.0 + 1e-9)) & (
+        tr.motor_speed[0] <= choice.motor.max_speed * (1.0 + SPEED_TOLERANCE)
+    )
+    total = float(dt.sum())
+    share = float(dt[within].sum()) / total if total > 0 else 1.0
+    return Judged(
+        share * 100.0,
+        limit * 100.0,
+        "%",
+        "at least",
+        f"{fmt(share * 100.0, 3)} % of the {fmt(total, 4)} s of {c.cycle.name} within the "
+        f"continuous envelope; at least {fmt(limit * 100.0, 3)} % asked",
+        failure=f"only {fmt(share * 100.0, 3)} % of {c.cycle.name}'s time within the motor's "
+        f"continuous envelope, below the {fmt(limit * 100.0, 3)} % asked: a motor with a higher "
+        "continuous rating, or another gear ratio",
+    )
+
+
+EVALUATORS: dict[str, Evaluator] = {
+    "stability.acceleration": _stability_margin("acceleration", "acceleration"),
+    "stability.hill-start": _stability_margin("hill_start", "hill_start"),
+    "stability.grade": _stability_margin("grade", "grade"),
+    "stability.braking": _braking,
+    "stability.lateral": _stability_margin("turn", "turn"),
+    "motor.top-speed": _top_speed,
+    "motor.grade-speed": _grade_speed,
+    "motor.acceleration-time": _accel_time,
+    "motor.peak-torque": _peak_torque,
+    "motor.max-speed": _max_speed,
+    "motor.rms-torque": _rms_torque,
+    "motor.continuous-share": _continuous_share,
+}
+"""The evaluator of each of these rules, by rule id."""
