@@ -12,6 +12,7 @@ from typing import Any
 from evcalc import __version__
 from evcalc.findings import Finding
 from evcalc.pipeline import Design
+from evcalc.report.jsontext import to_json as to_json
 from evcalc.sizing.demand import Demand, Envelope, MassBreakdown, OperatingPoint
 from evcalc.sizing.plausibility import implausible
 from evcalc.sizing.stability import Margin, Stability, turn_speed
@@ -361,10 +362,3 @@ def finding_dict(f: Finding) -> dict[str, Any]:
         "line": f.line,
         "message": f.message,
     }
-
-
-def to_json(data: object) -> str:
-    """Deterministic JSON text (stable key order, no NaN or Infinity)."""
-    import json  # here: the text report, which also uses this module, needs no JSON
-
-    return json.dumps(data, indent=2, allow_nan=False) + "\n"

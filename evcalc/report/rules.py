@@ -169,7 +169,7 @@ def _error_text(o: Outcome) -> str:
 
 def check_json(outcomes: Sequence[Outcome]) -> str:
     """One object per spec: the ``rules`` keys, the verdict, or the input error."""
-    from evcalc.report.data import to_json
+    from evcalc.report.jsontext import to_json
 
     out = []
     for o in outcomes:
