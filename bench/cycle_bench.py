@@ -162,11 +162,11 @@ def _sweep(vary: list[str], settings: list[tuple[str, object]]) -> dict[str, flo
     process and its largest worker. [1/s], [MB]"""
     import tempfile
 
-    from evcalc.sweep.engine import run_sweep
-    from evcalc.sweep.model import parse_vary_option, parse_vary_values
-    from evcalc.sweep.output import open_writer
-    from evcalc.sweep.plan import build_plan
-    from evcalc.sweep.rows import FIGURES
+    from evcalc.sweeps.engine import run_sweep
+    from evcalc.sweeps.model import parse_vary_option, parse_vary_values
+    from evcalc.sweeps.output import open_writer
+    from evcalc.sweeps.plan import build_plan
+    from evcalc.sweeps.rows import FIGURES
 
     varied = []
     for text in vary:

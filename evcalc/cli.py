@@ -250,7 +250,7 @@ def check(
 def _check(
     specs: list[Path], output_format: str, catalogue: list[Path], output: Path | None
 ) -> int:
-    from evcalc.check import check_specs, exit_code
+    from evcalc.checks import check_specs, exit_code
     from evcalc.cli_io import echo_error, emit, emit_report
     from evcalc.errors import UsageError
     from evcalc.report import rules as report
@@ -412,7 +412,7 @@ def schema(
 
     with reported_errors():
         if sweep:
-            from evcalc.sweep.model import sweep_json_schema
+            from evcalc.sweeps.model import sweep_json_schema
 
             emit(to_json(sweep_json_schema()), output)
             return

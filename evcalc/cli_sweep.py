@@ -10,7 +10,7 @@ import typer
 from evcalc.cli_catalogue import CatalogueOpt
 
 if TYPE_CHECKING:
-    from evcalc.sweep.plan import Plan
+    from evcalc.sweeps.plan import Plan
 
 INTERRUPTED = 130
 """Exit code of an interrupted sweep (128 + SIGINT, as shells report it)."""
@@ -148,13 +148,13 @@ def _plan(
     catalogue: list[Path],
 ) -> tuple["Plan", Path]:
     from evcalc.errors import UsageError
-    from evcalc.sweep.model import (
+    from evcalc.sweeps.model import (
         load_sweep,
         parse_set_option,
         parse_vary_option,
         parse_vary_values,
     )
-    from evcalc.sweep.plan import build_plan
+    from evcalc.sweeps.plan import build_plan
     from evcalc.validation import read_toml
 
     if not 1 <= len(files) <= 2:
@@ -209,10 +209,10 @@ def _sweep(
 ) -> int:
     from evcalc.cli_io import plot_format
     from evcalc.errors import UsageError
-    from evcalc.sweep.engine import run_sweep
-    from evcalc.sweep.output import open_writer
-    from evcalc.sweep.pareto import Front, parse_objectives
-    from evcalc.sweep.rows import FIGURES
+    from evcalc.sweeps.engine import run_sweep
+    from evcalc.sweeps.output import open_writer
+    from evcalc.sweeps.pareto import Front, parse_objectives
+    from evcalc.sweeps.rows import FIGURES
 
     kind = None if plot is None else plot_format(plot)  # before the plan sizes the base spec
     plan, default_output = _plan(files, vary, settings, sample, seed, fix_sized, catalogue)
@@ -306,7 +306,7 @@ def _input_types(plan: "Plan") -> dict[str, str]:
     import re
 
     number = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?(\s+\S.*)?$")
-    from evcalc.sweep.plan import integer_key
+    from evcalc.sweeps.plan import integer_key
 
     out = {}
     for d in plan.sizing + plan.batch:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import ast
+import json
 import os
 import subprocess
 import sys
@@ -10,9 +12,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def test_the_batch_api_example_runs() -> None:
+def _python_examples() -> list[str]:
+    """The Python blocks of the README's "Python API" section."""
     readme = (ROOT / "README.md").read_text()
-    block = readme.split("## The batch API", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
+    section = readme.split("## Python API", 1)[1].split("\n## ", 1)[0]
+    return [part.split("```", 1)[0] for part in section.split("```python\n")[1:]]
+
+
+def _run(block: str) -> list[str]:
     done = subprocess.run(
         [sys.executable, "-c", block],
         capture_output=True,
@@ -21,11 +28,52 @@ def test_the_batch_api_example_runs() -> None:
         env={**os.environ, "PYTHONPATH": str(ROOT)},
     )
     assert done.returncode == 0, done.stderr
-    lines = done.stdout.split("]")
-    # 50 energies in Wh/km, then 50 verdicts
-    energies = [float(x) for x in lines[0].strip(" [\n").split()]
-    assert len(energies) == 50 and all(100 < e < 400 for e in energies)
-    assert "True" in lines[1]
+    return done.stdout.splitlines()
+
+
+def test_the_python_examples_import_only_evcalc() -> None:
+    blocks = _python_examples()
+    assert len(blocks) == 2
+    for block in blocks:
+        imported = set()
+        for node in ast.walk(ast.parse(block)):
+            if isinstance(node, ast.Import):
+                imported |= {alias.name for alias in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                imported.add(node.module or "")
+        assert imported == {"evcalc"}
+
+
+def test_the_one_design_example_prints_what_size_gives() -> None:
+    lines = _run(_python_examples()[0])
+    size = json.loads(
+        subprocess.run(
+            [sys.executable, "-m", "evcalc", "size", "specs/city-car.toml", "--json"],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+        ).stdout
+    )
+    assert lines[0].split() == ["True", size["motor"]["id"], f"{round(size['gear']['ratio'], 2)}"]
+    pack = size["pack"]
+    wh_per_km = size["cycle"]["battery_wh_per_km"]
+    assert lines[1] == f"{pack['series']}s{pack['parallel']}p {round(wh_per_km, 1)} Wh/km"
+    codes = [line.split()[:2] for line in lines[2:]]
+    assert ["cycle.cell-current", "violation"] in codes and ["cycle.range", "violation"] in codes
+    # the text under the example says what it prints
+    readme = (ROOT / "README.md").read_text()
+    assert f"`{lines[0]}`" in readme and f"`{lines[1]}`" in readme
+
+
+def test_the_batch_example_prints_a_row_per_design() -> None:
+    lines = _run(_python_examples()[1])
+    rows = [line.split() for line in lines[:4]]
+    assert [r[0] for r in rows] == ["24", "28", "32", "36"]
+    assert [r[2] for r in rows] == ["False", "False", "False", "True"]
+    ranges = [float(r[3]) for r in rows]
+    assert ranges == sorted(ranges) and ranges[2] < 200 < ranges[3]
+    energies = [float(x) for x in lines[4].strip("[]").split()]
+    assert len(energies) == 4 and all(200 < e < 300 for e in energies)
 
 
 def _tutorial() -> list[tuple[str, list[str]]]:

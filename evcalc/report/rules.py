@@ -17,8 +17,8 @@ from evcalc.report.sheet import Printer, Sheet, esc, fmt
 from evcalc.rule_set import rule
 from evcalc.sizing.rules import RuleReport, RuleResult
 
-if TYPE_CHECKING:  # evcalc.check is not needed by the size report
-    from evcalc.check import Outcome
+if TYPE_CHECKING:  # evcalc.checks is not needed by the size report
+    from evcalc.checks import Outcome
 
 FORMATS = ("text", "json", "junit", "github", "markdown")
 

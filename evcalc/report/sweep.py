@@ -7,8 +7,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from evcalc.report.sheet import fmt
-from evcalc.sweep.engine import Outcome
-from evcalc.sweep.pareto import Front, Objective
+from evcalc.sweeps.engine import Outcome
+from evcalc.sweeps.pareto import Front, Objective
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure

@@ -30,7 +30,7 @@ from evcalc.sizing.cycle_batch import BatchResult, DesignBatch, PackBatch, check
 from evcalc.sizing.demand import Demand, MassBreakdown
 from evcalc.sizing.pack import CycleDemand, Pack, size_pack, soc_window, voltage_limit
 from evcalc.spec import Spec
-from evcalc.units import KMH, RPM
+from evcalc.units import KMH, RPM, WATT_HOUR
 
 if TYPE_CHECKING:
     from evcalc.cycles import Cycle
@@ -99,6 +99,16 @@ class CycleCheck(NamedTuple):
         """Energy drawn from the cells per metre driven. [J/m]"""
         distance = self.result.distance
         return float(self.result.battery[0]) / distance if distance > 0 else math.nan
+
+    @property
+    def wh_per_km(self) -> float:
+        """Energy drawn from the cells per km driven. [Wh/km]"""
+        return self.battery_per_m * 1000 / WATT_HOUR
+
+    @property
+    def range_km(self) -> float | None:
+        """The range on this cycle. [km]"""
+        return None if self.range is None else self.range / 1000
 
     @property
     def findings(self) -> list[Finding]:

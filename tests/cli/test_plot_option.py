@@ -53,7 +53,7 @@ def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
         raise AssertionError("sized or swept before the --plot path was checked")
 
     monkeypatch.setattr("evcalc.pipeline.run", expensive)
-    monkeypatch.setattr("evcalc.sweep.plan.build_plan", expensive)
+    monkeypatch.setattr("evcalc.sweeps.plan.build_plan", expensive)
 
 
 @pytest.mark.parametrize("name", ["cycle", "sweep"])
@@ -112,7 +112,7 @@ def test_plot_without_matplotlib_is_refused_before_the_sweep(tmp_path: Path) -> 
 
     code = (
         "import sys; sys.modules['matplotlib'] = None\n"
-        "import evcalc.sweep.plan as plan\n"
+        "import evcalc.sweeps.plan as plan\n"
         "plan.build_plan = None  # planning would fail: the check must come first\n"
         "from evcalc.cli import main\n"
         f"sys.argv = ['evcalc', *{command('sweep', tmp_path / 'x.png', tmp_path)!r}]\n"

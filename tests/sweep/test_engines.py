@@ -12,10 +12,10 @@ from pathlib import Path
 
 import pytest
 
-import evcalc.sweep.engine as engine
-from evcalc.sweep.evaluate import evaluate_chunk
-from evcalc.sweep.plan import Chunk
-from evcalc.sweep.rows import ChunkResult
+import evcalc.sweeps.engine as engine
+from evcalc.sweeps.evaluate import evaluate_chunk
+from evcalc.sweeps.plan import Chunk
+from evcalc.sweeps.rows import ChunkResult
 from tests.sweep.helpers import FIXED, invoke, read_rows, write_spec
 
 pytestmark = pytest.mark.slow  # worker pools, Dask and a long sweep interrupted
@@ -133,8 +133,8 @@ def test_worker_processes_leave_the_collector_as_they_found_it() -> None:
     pages alone) and unfreezes them after, but never what the caller froze itself."""
     probe = (
         "import gc, types\n"
-        "import evcalc.sweep.engine as e\n"
-        "from evcalc.sweep.evaluate import evaluate_chunk\n"
+        "import evcalc.sweeps.engine as e\n"
+        "from evcalc.sweeps.evaluate import evaluate_chunk\n"
         "sink = types.SimpleNamespace(held={})\n"
         "e._in_processes(iter(()), sink, 2, evaluate_chunk)\n"
         "print(gc.get_freeze_count())\n"

@@ -10,7 +10,7 @@ from typing import Any
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from evcalc.sweep.output import CsvWriter, csv_lines
+from evcalc.sweeps.output import CsvWriter, csv_lines
 
 # what a row's cell can hold: numbers (with the zeros, NaN and infinities), booleans, None,
 # text with the characters csv must quote, and something csv writes with str()

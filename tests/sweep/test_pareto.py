@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from evcalc.errors import UsageError
-from evcalc.sweep.pareto import Front, nondominated, parse_objectives
+from evcalc.sweeps.pareto import Front, nondominated, parse_objectives
 from tests.sweep.helpers import FIXED, invoke, read_rows, write_spec
 
 

@@ -145,8 +145,8 @@ def test_the_plot_is_drawn(tmp_path: Path, fixed: Path) -> None:
 
 
 def test_the_example_sweep_plans(tmp_path: Path) -> None:
-    from evcalc.sweep.model import load_sweep
-    from evcalc.sweep.plan import build_plan
+    from evcalc.sweeps.model import load_sweep
+    from evcalc.sweeps.plan import build_plan
 
     path = ROOT / "sweeps" / "city-car-cells.toml"
     plan = build_plan(spec_path=None, sweep=load_sweep(path), sweep_file=str(path))

@@ -31,8 +31,8 @@ from numpy.typing import NDArray
 
 from evcalc.findings import Finding, messages
 from evcalc.spec import Spec, parse_spec
-from evcalc.sweep.plan import BATCH_KEYS, Chunk, substituted, value_at
-from evcalc.sweep.rows import EMPTY, column_value, num, performance_figures, stability_margin
+from evcalc.sweeps.plan import BATCH_KEYS, Chunk, substituted, value_at
+from evcalc.sweeps.rows import EMPTY, column_value, num, performance_figures, stability_margin
 from evcalc.units import WATT_HOUR
 
 if TYPE_CHECKING:

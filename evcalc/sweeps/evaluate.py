@@ -3,7 +3,7 @@
 A **pipeline** chunk sizes each combination with :func:`evcalc.pipeline.run`, as
 ``evcalc size`` does. A **batch** chunk holds designs that the spec fixes (one motor, a
 ratio, a cell, both counts) and that differ only in payload, ratio, series and parallel
-count: :mod:`evcalc.sweep.batch` judges them with the pipeline's steps over batches of
+count: :mod:`evcalc.sweeps.batch` judges them with the pipeline's steps over batches of
 designs. Either way a row is what ``evcalc size`` gives for its design.
 """
 
@@ -12,14 +12,14 @@ from __future__ import annotations
 from pathlib import Path
 
 from evcalc.spec import parse_spec
-from evcalc.sweep.plan import Chunk, substituted, value_at
-from evcalc.sweep.rows import EMPTY, ChunkResult, column_value, design_figures
+from evcalc.sweeps.plan import Chunk, substituted, value_at
+from evcalc.sweeps.rows import EMPTY, ChunkResult, column_value, design_figures
 
 
 def evaluate_chunk(chunk: Chunk) -> ChunkResult:
     """The rows of a chunk's designs, in the chunk's order."""
     if chunk.route == "batch":
-        from evcalc.sweep.batch import batch_columns
+        from evcalc.sweeps.batch import batch_columns
 
         return ChunkResult(chunk.number, batch_columns(chunk), chunk.size)
     from evcalc.pipeline import SIZE_STEPS, run

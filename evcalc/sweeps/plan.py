@@ -13,7 +13,7 @@ Two routes, the same verdicts:
   that differs from others of its group only in the *batch keys* (``vehicle.payload``,
   ``powertrain.gear_ratio``, ``battery.series``, ``battery.parallel``) takes no sizing decision:
   the group's designs are judged together, the cycle check in one batch per chunk of a couple
-  of thousand designs (:mod:`evcalc.sweep.evaluate`).
+  of thousand designs (:mod:`evcalc.sweeps.evaluate`).
 
 A group is one combination of the other (sizing) keys. Rows come in the order of the
 combinations: the sizing keys outermost in the order given, then the batch keys (payload,
@@ -35,7 +35,7 @@ from pydantic import BaseModel
 
 from evcalc.errors import InputError, UsageError
 from evcalc.spec import Spec, parse_spec
-from evcalc.sweep.model import CatalogueFilter, Range, SweepFile, VaryValues
+from evcalc.sweeps.model import CatalogueFilter, Range, SweepFile, VaryValues
 from evcalc.validation import read_toml
 
 BATCH_KEYS = ("vehicle.payload", "powertrain.gear_ratio", "battery.series", "battery.parallel")

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from evcalc.errors import UsageError
-from evcalc.sweep.rows import FIGURES
+from evcalc.sweeps.rows import FIGURES
 
 SHORT_NAMES = {
     "mass": "powertrain_mass_kg",

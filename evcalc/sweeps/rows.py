@@ -1,6 +1,6 @@
 """A sweep's rows: their columns, and the figures of a design the pipeline sized.
 
-Both routes (:mod:`evcalc.sweep.evaluate`, :mod:`evcalc.sweep.batch`) write rows of the same
+Both routes (:mod:`evcalc.sweeps.evaluate`, :mod:`evcalc.sweeps.batch`) write rows of the same
 columns, :data:`FIGURES` after the design index and the varied keys.
 """
 

@@ -1,6 +1,6 @@
 """Running a sweep's chunks: in this process, in local worker processes, or on a Dask cluster.
 
-Every engine runs the same chunk function (:func:`evcalc.sweep.evaluate.evaluate_chunk`) and
+Every engine runs the same chunk function (:func:`evcalc.sweeps.evaluate.evaluate_chunk`) and
 writes its rows in the order of the designs, whatever order the chunks finish in: a finished
 chunk waits until those before it are written. At most a few chunks per worker are submitted
 or waiting at a time, so memory stays bounded whatever the size of the sweep, and the output
@@ -22,10 +22,10 @@ from dataclasses import dataclass
 from typing import Any
 
 from evcalc.errors import UsageError
-from evcalc.sweep.evaluate import evaluate_chunk
-from evcalc.sweep.output import RowWriter
-from evcalc.sweep.plan import Chunk, Plan
-from evcalc.sweep.rows import ChunkResult
+from evcalc.sweeps.evaluate import evaluate_chunk
+from evcalc.sweeps.output import RowWriter
+from evcalc.sweeps.plan import Chunk, Plan
+from evcalc.sweeps.rows import ChunkResult
 
 Rows = Sequence[dict[str, Any]]
 
@@ -125,7 +125,7 @@ def run_sweep(
     on_rows, progress
         Called with each chunk's rows as they are written, and with the count written.
     evaluate
-        The chunk function (default :func:`evcalc.sweep.evaluate.evaluate_chunk`).
+        The chunk function (default :func:`evcalc.sweeps.evaluate.evaluate_chunk`).
 
     A KeyboardInterrupt (Ctrl-C) ends the run: what was written stays, the outcome says how
     far it got (``interrupted``).
