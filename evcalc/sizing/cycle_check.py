@@ -28,7 +28,14 @@ from evcalc.physics._array import Array
 from evcalc.physics.cycle import steps
 from evcalc.sizing.cycle_batch import BatchResult, DesignBatch, PackBatch, check_batch
 from evcalc.sizing.demand import Demand, MassBreakdown
-from evcalc.sizing.pack import CycleDemand, Pack, size_pack, soc_window, voltage_limit
+from evcalc.sizing.pack import (
+    CycleDemand,
+    Pack,
+    size_pack,
+    soc_window,
+    string_usable_energy,
+    voltage_limit,
+)
 from evcalc.spec import Spec
 from evcalc.units import KMH, RPM, WATT_HOUR
 
@@ -273,11 +280,7 @@ def check_design(
         packs = pack_batch(cell, 0, [series], [parallel], motor, fraction)
         soc_low = float(packs.soc_low[0])
         window = motor.voltage_range
-        usable = (
-            (fraction * cell.usable_energy(voltage_limit(cell, series, window) / series))
-            * series
-            * parallel
-        )
+        usable = string_usable_energy(cell, series, window, fraction) * parallel
     st = steps(cycle.time, cycle.speed, cycle.grade)
     result = check_batch(st, designs, motors, packs, cells, traces=True)
     v_limit = math.nan if packs is None else float(packs.voltage_limit[0])

@@ -213,6 +213,17 @@ def voltage_limit(cell: CellEntry, series: int, window: tuple[float, float] | No
     return cutoff if window is None else max(cutoff, window[0])
 
 
+def string_usable_energy(
+    cell: CellEntry, series: int, window: tuple[float, float] | None, usable_fraction: float
+) -> float:
+    """The usable energy of one string of ``series`` cells: from full down to the voltage
+    limit on the open-circuit curve, times ``usable_fraction``; a pack holds it times its
+    parallel count (the one place it is computed, for the pack step, the cycle check and a
+    sweep's batch). [J]"""
+    cutoff = voltage_limit(cell, series, window) / series
+    return series * usable_fraction * cell.usable_energy(cutoff)
+
+
 def soc_window(
     cell: CellEntry, series: int, window: tuple[float, float] | None, usable_fraction: float
 ) -> tuple[float, float]:
@@ -339,7 +350,7 @@ def size_pack(
     limit_v = voltage_limit(cell, series, window)
     floor, soc_low = soc_window(cell, series, window, b.usable_fraction)
     cutoff = limit_v / series
-    usable_per_string = series * b.usable_fraction * cell.usable_energy(cutoff)
+    usable_per_string = string_usable_energy(cell, series, window, b.usable_fraction)
     if usable_per_string <= 0:
         findings.append(Finding("pack.no-energy", None, limit_v, {"cutoff": cutoff}))
         n_energy = 1

@@ -334,15 +334,13 @@ def _usable(group: _Group, series: int) -> tuple[float, float, float]:
     found = group.windows.get(series)
     if found is not None:
         return found
-    from evcalc.sizing.pack import soc_window, voltage_limit
+    from evcalc.sizing.pack import soc_window, string_usable_energy, voltage_limit
 
     cell, b = group.cell, group.spec.battery
     window = group.motor.voltage_range
-    limit = voltage_limit(cell, series, window)
-    per_cell = cell.usable_energy(limit / series)
     values = (
-        (b.usable_fraction * per_cell) * series,
-        limit,
+        string_usable_energy(cell, series, window, b.usable_fraction),
+        voltage_limit(cell, series, window),
         soc_window(cell, series, window, b.usable_fraction)[1],
     )
     group.windows[series] = values
