@@ -26,8 +26,9 @@ from evcalc.catalogue.loader import Catalogue
 from evcalc.catalogue.models import CellEntry, MotorEntry
 from evcalc.findings import Finding
 from evcalc.physics._array import Array
-from evcalc.sizing.demand import SUSTAINED, Demand
+from evcalc.sizing.demand import Demand
 from evcalc.sizing.motor_fit import acceleration_times, ratio_interval, too_small, with_motor
+from evcalc.sizing.objective import objective_of
 from evcalc.spec import Spec
 from evcalc.units import KMH
 
@@ -87,40 +88,6 @@ class MotorChoice(NamedTuple):
     cycle: CycleDemand | None = None
 
 
-def _continuous_energy_score(
-    motor: MotorEntry, count: int, ratios: Array, spec: Spec, demand: Demand
-) -> Array:
-    """Electrical power summed over the sustained points, for each ratio: what "energy"
-    minimises until the cycle check exists. [W]"""
-    eta = spec.powertrain.drivetrain_efficiency
-    total = np.zeros_like(ratios)
-    for name in SUSTAINED:
-        p = demand.usable.get(name)
-        if p is None:
-            continue
-        w = p.wheel_speed * ratios
-        torque = p.wheel_torque / (ratios * eta * count)
-        fixed = spec.powertrain.motor_efficiency
-        efficiency = (
-            np.full_like(ratios, float(fixed))
-            if fixed != "catalogue"
-            else np.maximum(motor.efficiency_at(w, torque), 1e-9)
-        )
-        total = total + count * w * torque / efficiency
-    return total
-
-
-def _objective(motor: MotorEntry, count: int, ratios: Array, spec: Spec, demand: Demand) -> Array:
-    """The objective's value for each candidate ratio (lower is better)."""
-    objective = spec.powertrain.objective
-    if objective == "mass":
-        return np.full_like(ratios, motor.mass * count)
-    if objective == "cost":
-        price = math.inf if motor.price_usd is None else motor.price_usd * count
-        return np.full_like(ratios, price)
-    return _continuous_energy_score(motor, count, ratios, spec, demand)
-
-
 def _interval(
     motor: MotorEntry, count: int, spec: Spec, demand: Demand
 ) -> tuple[float, float] | Candidate:
@@ -174,7 +141,7 @@ def judge(
     # the objective, ties broken toward the geometric middle of the interval (equal torque
     # and speed margins)
     middle = math.sqrt(lo * hi) if lo > 0 else hi
-    scores = _objective(motor, count, ratios, spec, demand)
+    scores = objective_of(spec).motor(motor, count, ratios, spec, demand)
     best_score = float(np.min(scores))
     tied = ratios[(scores <= best_score * (1 + 1e-6)) | (scores == best_score)]
     ratio = float(tied[np.argmin(np.abs(np.log(tied / middle)))])
@@ -214,7 +181,7 @@ def judge_at(
             if not time <= acc.time:
                 out[k] = Candidate.rejected(motor, count, _reach(time, acc.to, acc.time), lo, hi)
         inside = inside[times <= acc.time]
-    scores = _objective(motor, count, ratios[inside], spec, demand)
+    scores = objective_of(spec).motor(motor, count, ratios[inside], spec, demand)
     for k, score in zip(inside.tolist(), scores.tolist(), strict=True):
         r = float(ratios[k])
         out[k] = Candidate(motor, count, True, lo, hi, "", r, float(score), (r,))
@@ -259,7 +226,7 @@ def choose_motor(
     candidates = [judge(m, count, spec, demand, traction_force) for m in motors.values()]
     if cycle is not None:
         candidates = _on_the_cycle(spec, demand, candidates, cycle)
-    if cells is not None and spec.powertrain.objective in ("mass", "cost"):
+    if cells is not None and objective_of(spec).pack_per_motor:
         candidates = [_with_pack(spec, demand, c, cells) if c.feasible else c for c in candidates]
     return _choice(spec, demand, candidates)
 
@@ -279,7 +246,7 @@ def choose_at(
     candidates = judge_at(motor, count, spec, demand, traction_force, ratios)
     if cycle is not None:
         candidates = _on_the_cycle(spec, demand, candidates, cycle, apart=True)
-    if cells is not None and spec.powertrain.objective in ("mass", "cost"):
+    if cells is not None and objective_of(spec).pack_per_motor:
         candidates = [_with_pack(spec, demand, c, cells) if c.feasible else c for c in candidates]
     return [_choice(spec, demand, [c]) for c in candidates]
 
@@ -398,7 +365,7 @@ def _on_the_cycle(
         middle = math.sqrt(ratios.min() * ratios.max())
         pick = int(np.flatnonzero(near)[np.argmin(np.abs(np.log(ratios[near] / middle)))])
         k = clean[pick]
-        score = demands[k].terminal_per_m if spec.powertrain.objective == "energy" else c.score
+        score = demands[k].terminal_per_m if objective_of(spec).on_cycle else c.score
         out[index] = c._replace(ratio=pairs[k][1], cycle=demands[k], score=score)
     return out
 
@@ -414,11 +381,7 @@ def _with_pack(spec: Spec, demand: Demand, c: Candidate, cells: dict[str, CellEn
         return Candidate.rejected(
             c.motor, c.motor_count, "no cell gives a feasible pack for it", c.gear_min, c.gear_max
         )
-    if spec.powertrain.objective == "mass":
-        score = c.motor.mass * c.motor_count + pack.mass
-    else:
-        price = None if c.motor.price_usd is None else c.motor.price_usd * c.motor_count
-        score = math.inf if price is None or pack.cost_usd is None else price + pack.cost_usd
+    score = objective_of(spec).design(c.motor, c.motor_count, pack)
     return c._replace(score=score, pack=pack)
 
 

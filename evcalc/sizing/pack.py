@@ -35,6 +35,7 @@ from evcalc.physics import battery as bp
 from evcalc.physics import drivetrain
 from evcalc.physics._array import Array
 from evcalc.sizing.demand import SUSTAINED, Demand, resistance
+from evcalc.sizing.objective import objective_of
 from evcalc.spec import Spec
 from evcalc.units import KMH, WATT_HOUR
 
@@ -506,14 +507,6 @@ def no_pack(packs: list[Pack]) -> Finding:
     return Finding("pack.none-feasible", facts={"closest": closest})
 
 
-def pack_score(pack: Pack, objective: str) -> float:
-    """What ``cell = "auto"`` minimises: pack mass (mass, and energy until the cycle check
-    exists: a lighter pack carries less), or cost (cells without a price rank last)."""
-    if objective == "cost":
-        return math.inf if pack.cost_usd is None else pack.cost_usd
-    return pack.mass
-
-
 def choose_pack(
     spec: Spec,
     demand: Demand,
@@ -526,7 +519,7 @@ def choose_pack(
     need = energy_need(spec, demand, motor, ratio, cycle)
     ids = sorted(cells) if spec.battery.cell == "auto" else [spec.battery.cell]
     packs = [size_pack(spec, demand, cells[c], motor, need, cycle) for c in ids]
-    objective = spec.powertrain.objective
-    packs.sort(key=lambda p: (not p.feasible, pack_score(p, objective), p.mass))
+    score = objective_of(spec).pack
+    packs.sort(key=lambda p: (not p.feasible, score(p), p.mass))
     best = next((p for p in packs if p.feasible), None)
     return best, packs

@@ -1,0 +1,111 @@
+"""The objectives motor, ratio and cell choices minimise (``powertrain.objective``), each
+written once: what it scores a motor at each ratio by before the drive cycle, whether the
+cycle's energy replaces that score, whether a pack is sized for each motor candidate (the
+whole design's mass or cost), a design's score with its pack, and a pack's score among cells.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import TYPE_CHECKING, NamedTuple
+
+import numpy as np
+
+from evcalc.catalogue.models import MotorEntry
+from evcalc.physics._array import Array
+from evcalc.sizing.demand import SUSTAINED, Demand
+from evcalc.spec import Spec
+
+if TYPE_CHECKING:
+    from evcalc.sizing.pack import Pack
+
+__all__ = ["OBJECTIVES", "Objective", "objective_of"]
+
+
+class Objective(NamedTuple):
+    """One objective. Lower scores are better."""
+
+    name: str
+    on_cycle: bool
+    """The energy at the pack terminals on the drive cycle is the motor's score."""
+    pack_per_motor: bool
+    """Each feasible motor gets a pack sized for it, and the design's score is the motor's
+    and its pack's together."""
+    motor: Callable[[MotorEntry, int, Array, Spec, Demand], Array]
+    """Each ratio's score of ``count`` motors before the cycle."""
+    design: Callable[[MotorEntry, int, Pack], float]
+    """The score of ``count`` motors with their pack."""
+    pack: Callable[[Pack], float]
+    """What ``cell = "auto"`` minimises among the cells' packs."""
+
+
+def _sustained_power(
+    motor: MotorEntry, count: int, ratios: Array, spec: Spec, demand: Demand
+) -> Array:
+    """Electrical power summed over the sustained points, for each ratio: what "energy"
+    minimises until the cycle check exists. [W]"""
+    eta = spec.powertrain.drivetrain_efficiency
+    total = np.zeros_like(ratios)
+    for name in SUSTAINED:
+        p = demand.usable.get(name)
+        if p is None:
+            continue
+        w = p.wheel_speed * ratios
+        torque = p.wheel_torque / (ratios * eta * count)
+        fixed = spec.powertrain.motor_efficiency
+        efficiency = (
+            np.full_like(ratios, float(fixed))
+            if fixed != "catalogue"
+            else np.maximum(motor.efficiency_at(w, torque), 1e-9)
+        )
+        total = total + count * w * torque / efficiency
+    return total
+
+
+def _price(motor: MotorEntry, count: int) -> float:
+    return math.inf if motor.price_usd is None else motor.price_usd * count
+
+
+def _pack_cost(pack: Pack) -> float:
+    # cells without a price rank last
+    return math.inf if pack.cost_usd is None else pack.cost_usd
+
+
+def _pack_mass(pack: Pack) -> float:
+    # also energy's: a lighter pack carries less, until the cycle check ranks the design
+    return pack.mass
+
+
+OBJECTIVES: dict[str, Objective] = {
+    "energy": Objective(
+        "energy",
+        on_cycle=True,
+        pack_per_motor=False,
+        motor=_sustained_power,
+        design=lambda motor, count, pack: math.nan,  # ranked on the cycle instead
+        pack=_pack_mass,
+    ),
+    "mass": Objective(
+        "mass",
+        on_cycle=False,
+        pack_per_motor=True,
+        motor=lambda motor, count, ratios, spec, demand: np.full_like(ratios, motor.mass * count),
+        design=lambda motor, count, pack: motor.mass * count + pack.mass,
+        pack=_pack_mass,
+    ),
+    "cost": Objective(
+        "cost",
+        on_cycle=False,
+        pack_per_motor=True,
+        motor=lambda motor, count, ratios, spec, demand: np.full_like(ratios, _price(motor, count)),
+        design=lambda motor, count, pack: _price(motor, count) + _pack_cost(pack),
+        pack=_pack_cost,
+    ),
+}
+"""Every objective by its name in the spec."""
+
+
+def objective_of(spec: Spec) -> Objective:
+    """The spec's objective."""
+    return OBJECTIVES[spec.powertrain.objective]
