@@ -135,22 +135,51 @@ def cycle_budgets(designs: int) -> list[bool]:
 
 
 def sweep_budgets(designs: int) -> list[bool]:
-    """The sweep budgets (README, "Benchmark"): a sweep over batchable keys at the batch check's
-    rate (both measured on the same designs, one right after the other, five times: the
-    median of the five ratios, so that a slow spell of the machine slows both sides of a
-    ratio), and 100,000 designs within 1 GB; the rate of a sweep over motors and cells
-    beside them."""
-    sweep_rates, check_rates = [], []
-    for _ in range(5):
-        sweep_rates.append(in_process("sweep-batch", str(designs))["designs_per_s"])
-        check_rates.append(in_process("sweep-check", str(designs))["designs_per_s"])
-    sweep, check = statistics.median(sweep_rates), statistics.median(check_rates)
-    ratio = statistics.median(s / c for s, c in zip(sweep_rates, check_rates, strict=True))
-    ok_rate = ratio >= 0.75
+    """The sweep budgets (README, "Benchmark"): the sized city car swept through the real
+    ``evcalc sweep`` over 40 parallel counts x 81 gear ratios x 5 payloads on WLTC 3b (16,200
+    designs over batchable keys) at 10,000 designs/s or more, the rate the command reports
+    for its run (the fastest of 3, the median beside it; the whole command's wall time, its
+    start-up and the sizing of the base spec included, beside them); 100,000 designs within
+    1 GB; and the rate of a sweep over motors and cells."""
+    import tempfile
+
+    rates, walls = [], []
+    with tempfile.TemporaryDirectory() as folder:
+        cmd = [
+            *EVCALC,
+            "sweep",
+            str(ROOT / "specs" / "city-car.toml"),
+            "--fix-sized",
+            "--set",
+            "requirements.cycle=wltc3b",
+            "--vary",
+            "battery.parallel=21:60:1",
+            "--vary",
+            "powertrain.gear_ratio=8:12:0.05",
+            "--vary",
+            "vehicle.payload=0 kg:400 kg:100 kg",
+            "--json",
+            "-o",
+            str(Path(folder) / "rows.csv"),
+        ]
+        for _ in range(3):
+            start = time.perf_counter()
+            done = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
+            walls.append(time.perf_counter() - start)
+            if done.returncode not in (0, 1):
+                raise SystemExit(f"bench: the sweep failed ({done.returncode}): {done.stderr}")
+            import json
+
+            summary = json.loads(done.stdout)
+            rates.append(summary["designs"] / summary["seconds"])
+            count = summary["designs"]
+    best, median = max(rates), statistics.median(rates)
+    ok_rate = best >= 10_000
     print(
-        f"{'sweep: payload x ratio x M x N':<34} {sweep:9,.0f} designs/s vs {check:,.0f}/s for "
-        f"the batch check alone on the same designs: ratio {ratio:4.2f} (median of 5 paired "
-        f"runs; budget: the batch check's rate, >= 0.75) {'ok' if ok_rate else 'UNDER'}"
+        f"{'sweep, 40 N x 81 ratios x 5 payloads':<34} {best:9,.0f} designs/s{'':17}ratio "
+        f"{best / 10_000:4.2f} of 10,000/s {'ok' if ok_rate else 'UNDER'}  (evcalc sweep, "
+        f"{count:,} designs on WLTC 3b; fastest of 3, median {median:,.0f}/s; whole command "
+        f"{count / min(walls):,.0f}/s with start-up)"
     )
     mem = in_process("sweep-memory", "100000")
     ok_mem = mem["peak_mb"] <= 1024

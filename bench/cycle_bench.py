@@ -1,7 +1,7 @@
 """In-process figures of the cycle check, run by bench.py in a fresh interpreter each.
 
-Usage: python bench/cycle_bench.py WHAT [N], WHAT one of one, batch, memory, sweep-batch,
-sweep-check, sweep-memory, sweep-pipeline.
+Usage: python bench/cycle_bench.py WHAT [N], WHAT one of one, batch, memory, sweep-memory,
+sweep-pipeline.
 Prints one JSON object.
 """
 
@@ -209,79 +209,6 @@ _FIXED: list[tuple[str, object]] = [
 ]
 
 
-def sweep_batch(n: int) -> dict[str, float]:
-    """A sweep over the batchable keys of the city car's sized design: payload, ratio,
-    series and parallel count, about n designs (parallel varies fastest)."""
-    parallel = max(1, n // 200)
-    return _sweep(
-        [
-            "vehicle.payload=0 kg:400 kg:100 kg",
-            "powertrain.gear_ratio={from = 10, to = 14, steps = 4}",
-            "battery.series=95:104:1",
-            f"battery.parallel=20:{19 + parallel}:1",
-        ],
-        _FIXED,
-    )
-
-
-def sweep_check(n: int) -> dict[str, float]:
-    """The batch check alone (default workers) on the designs of :func:`sweep_batch`, on the
-    cycle the sweep checks them on: what a sweep over batchable keys is measured against.
-    [1/s]"""
-    import itertools
-
-    from evcalc.catalogue.arrays import cell_arrays, motor_arrays
-    from evcalc.catalogue.loader import load_catalogue
-    from evcalc.physics.cycle import steps
-    from evcalc.sizing.cycle_batch import PackBatch, check_batch
-    from evcalc.sizing.cycle_check import design_batch, spec_cycle
-    from evcalc.sizing.demand import mass_breakdown
-    from evcalc.sizing.pack import soc_window, voltage_limit
-    from evcalc.spec import load_spec
-
-    path = ROOT / "specs" / "city-car.toml"
-    spec = load_spec(path)
-    catalogue = load_catalogue()
-    motor, cell = catalogue.motor("vw-app310"), catalogue.cell("lg-inr21700-m50lt")
-    parallel = max(1, n // 200)
-    combos = list(
-        itertools.product(
-            [0.0, 100.0, 200.0, 300.0, 400.0],
-            list(np.linspace(10, 14, 4)),
-            range(95, 105),
-            range(20, 20 + parallel),
-        )
-    )
-    masses = {
-        w: mass_breakdown(
-            spec.model_copy(update={"vehicle": spec.vehicle.model_copy(update={"payload": w})})
-        )
-        for w in {c[0] for c in combos}
-    }
-    window = motor.voltage_range
-    limits = {s: voltage_limit(cell, s, window) for s in range(95, 105)}
-    lows = {s: soc_window(cell, s, window, 0.9)[1] for s in range(95, 105)}
-    m = len(combos)
-    designs = design_batch(
-        spec, [masses[c[0]] for c in combos], np.zeros(m, dtype=np.intp), [c[1] for c in combos], 1
-    )
-    packs = PackBatch(
-        cell=np.zeros(m, dtype=np.intp),
-        series=np.array([c[2] for c in combos], dtype=float),
-        parallel=np.array([c[3] for c in combos], dtype=float),
-        voltage_limit=np.array([limits[c[2]] for c in combos]),
-        soc_start=np.ones(m),
-        soc_low=np.array([lows[c[2]] for c in combos]),
-    )
-    # the cycle as the sweep checks it: WLTC 3b capped at the car's 120 km/h top speed
-    cycle = spec_cycle(spec, str(path), override="wltc3b")
-    st = steps(cycle.time, cycle.speed, cycle.grade)
-    motors, cells = motor_arrays([motor]), cell_arrays([cell])
-    start = time.perf_counter()
-    check_batch(st, designs, motors, packs, cells)
-    return {"designs_per_s": m / (time.perf_counter() - start), "designs": m}
-
-
 def sweep_memory(n: int) -> dict[str, float]:
     """A sweep of n batchable designs (payload x ratio x series x parallel, 10 each and
     n / 1000 parallel counts)."""
@@ -316,9 +243,7 @@ if __name__ == "__main__":
         "one": lambda: one(),
         "batch": lambda: batch(count),
         "memory": lambda: memory(count),
-        "sweep-batch": lambda: sweep_batch(count),
         "sweep-memory": lambda: sweep_memory(count),
-        "sweep-check": lambda: sweep_check(count),
         "sweep-pipeline": lambda: sweep_pipeline(),
     }[what]()
     print(json.dumps(result))
