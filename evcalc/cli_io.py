@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from evcalc.errors import EvcalcError, UsageError
+from evcalc.text import printable
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -37,13 +38,6 @@ def echo_error(exc: EvcalcError) -> None:
     # what the user gave is quoted in the message: an escape sequence stays text
     text = "\n".join(printable(line) for line in str(exc).split("\n"))
     typer.echo(f"evcalc: error: {text}", err=True)
-
-
-def printable(text: str) -> str:
-    """Text with its control characters escaped (``\\x1b``), safe to show on a terminal."""
-    if text.isprintable():
-        return text
-    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
 
 
 def write_atomically(path: Path, text: str) -> None:

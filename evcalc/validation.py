@@ -17,8 +17,8 @@ from typing import Any, get_args, get_origin
 from pydantic import BaseModel, GetCoreSchemaHandler, GetJsonSchemaHandler, ValidationError
 from pydantic_core import core_schema
 
-from evcalc.cli_io import printable
 from evcalc.errors import InputError
+from evcalc.text import printable
 from evcalc.units import UnitError, describe, parse_quantity, unit_names
 
 # The magnitudes evcalc computes with, per kind [SI]: a non-zero value outside them is a

@@ -45,7 +45,7 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from evcalc.cli import app
-from evcalc.cli_io import printable
+from evcalc.text import printable
 from evcalc.units import unit_names
 
 pytestmark = pytest.mark.fuzz  # property-based fuzzing, about 40 s

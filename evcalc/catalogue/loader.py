@@ -22,8 +22,8 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from evcalc import __version__
 from evcalc.catalogue.models import EFFICIENCY_TAGS, CellEntry, MotorEntry
-from evcalc.cli_io import printable
 from evcalc.errors import InputError
+from evcalc.text import printable
 from evcalc.validation import input_error, read_toml
 
 __all__ = ["BUILTIN_DATA", "Catalogue", "builtin_files", "load_catalogue"]

@@ -30,9 +30,9 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike
 
-from evcalc.cli_io import printable
 from evcalc.cycles.model import Cycle, FloatArray, make_cycle
 from evcalc.errors import InputError
+from evcalc.text import printable
 from evcalc.units import KMH, MPH
 
 __all__ = [

@@ -12,7 +12,7 @@ import re
 import textwrap
 from typing import Literal, Protocol
 
-from evcalc.cli_io import printable
+from evcalc.text import printable
 
 Justify = Literal["left", "right"]
 _MARKUP = re.compile(r"(?<!\\)\[(?:/?[a-z][a-z ]*|/)\]")

@@ -1,0 +1,18 @@
+"""``evcalc.text``: what the user gave, shown safely."""
+
+from __future__ import annotations
+
+from evcalc.text import printable
+
+
+def test_printable_text_is_kept_as_it_is() -> None:
+    assert printable("Cargo trike 250 W, 0.5 m/s² (Ünterföhring)") == (
+        "Cargo trike 250 W, 0.5 m/s² (Ünterföhring)"
+    )
+
+
+def test_control_characters_are_shown_escaped() -> None:
+    # an escape sequence in a spec's name must not recolour or clear the user's terminal
+    assert printable("car\x1b[2J") == "car\\x1b[2J"
+    assert printable("a\tb\nc\rd\x00") == "a\\tb\\nc\\rd\\x00"
+    assert printable("\u202etxt") == "\\u202etxt"  # a bidirectional override is not printable
