@@ -225,7 +225,7 @@ def plot_cycle(check: CycleCheck, motor: MotorEntry) -> Figure:
     """Draw the run: speed (requested and, where the design falls short, really driven), the
     torque-speed plane with the motor's envelopes and the cycle's points, battery power and
     current, state of charge and terminal voltage, and the motor's current and voltage where
-    it has a DC model (a matplotlib figure, for :func:`evcalc.cli_io.save_plot`)."""
+    it has a DC model (a matplotlib figure, for :func:`evcalc.cli.io.save_plot`)."""
     import matplotlib
 
     matplotlib.use("Agg")

@@ -79,7 +79,7 @@ def front_json(front: Front) -> list[dict[str, Any]]:
 
 def plot_front(front: Front, axes: Sequence[Objective], title: str) -> Figure:
     """The feasible cloud of two figures and the Pareto front over them (a matplotlib figure,
-    for :func:`evcalc.cli_io.save_plot`)."""
+    for :func:`evcalc.cli.io.save_plot`)."""
     import matplotlib
 
     matplotlib.use("Agg")

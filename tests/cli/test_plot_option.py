@@ -159,7 +159,7 @@ def test_a_figure_a_backend_cannot_draw_is_a_usage_error(
 ) -> None:
     import matplotlib.figure
 
-    from evcalc.cli_io import save_plot
+    from evcalc.cli.io import save_plot
     from evcalc.errors import UsageError
 
     def refuses(self: object, *args: object, **kwargs: object) -> None:

@@ -152,12 +152,12 @@ def test_ctrl_c_after_the_last_chunk_is_still_an_interruption(
 ) -> None:
     """Ctrl-C while the file closes or the summary prints (the sweep itself done): exit 130
     with the file named, not click's "Aborted!" and exit 1."""
-    import evcalc.cli_sweep
+    import evcalc.cli.sweep
 
     def interrupted(*args: object) -> int:
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(evcalc.cli_sweep, "_finish", interrupted)
+    monkeypatch.setattr(evcalc.cli.sweep, "_finish", interrupted)
     base = write_spec(tmp_path, "fixed", FIXED)
     out = tmp_path / "rows.csv"
     code, _, err = invoke(

@@ -1,7 +1,7 @@
 """``evcalc motors`` and ``evcalc cells``: the catalogues, listed, filtered and shown.
 
-Thin typer commands, as in :mod:`evcalc.cli`: only typer (and the standard library) at module
-level; each command imports the catalogue loader and the report when it runs.
+Thin typer commands: only typer (and the standard library) at module level; each command
+imports the catalogue loader and the report when it runs.
 """
 
 from collections.abc import Callable, Sequence
@@ -10,7 +10,8 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from evcalc.cli_io import reported_errors
+from evcalc.cli.io import reported_errors
+from evcalc.cli.options import CatalogueOpt, JsonOpt, OutputOpt
 
 if TYPE_CHECKING:
     from evcalc.catalogue.loader import Catalogue
@@ -21,21 +22,6 @@ __all__ = ["cells_app", "motors_app"]
 motors_app = typer.Typer(rich_markup_mode=None, no_args_is_help=True)
 cells_app = typer.Typer(rich_markup_mode=None, no_args_is_help=True)
 
-CatalogueOpt = Annotated[
-    list[Path] | None,
-    typer.Option(
-        "--catalogue",
-        help="An extra catalogue file (TOML with [[motor]] and [[cell]] tables), merged with "
-        "the built-in one; repeatable.",
-        metavar="FILE",
-        show_default=False,
-    ),
-]
-JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable JSON on stdout.")]
-OutputOpt = Annotated[
-    Path | None,
-    typer.Option("--output", "-o", help="Write the report to FILE (atomically) instead."),
-]
 IdArg = Annotated[str, typer.Argument(help="The catalogue id.", metavar="ID", show_default=False)]
 
 
@@ -65,7 +51,7 @@ def _emit(
     as_json: bool, output: Path | None, json_text: Callable[[], str], render: _Render
 ) -> None:
     """Write JSON or the rendered tables to stdout or, atomically, to ``output``."""
-    from evcalc.cli_io import emit, emit_report
+    from evcalc.cli.io import emit, emit_report
 
     if as_json:
         emit(json_text(), output)

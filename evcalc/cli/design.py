@@ -1,49 +1,19 @@
-"""The command line: thin typer commands that forward to the library.
+"""``evcalc size``, ``demand``, ``rollover``, ``pack`` and ``cycle``: the design, whole or in
+parts. Thin commands over :func:`evcalc.pipeline.run`; only typer at module level."""
 
-Start-up time is a feature: only typer is imported here at module level; each command
-imports what it needs when it runs.
-"""
-
-import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
+from evcalc.cli.options import CatalogueOpt, JsonOpt, OutputOpt, SpecArg
+
 if TYPE_CHECKING:
     from evcalc.pipeline import Design
 
-app = typer.Typer(
-    name="evcalc",
-    help="Design electric vehicles: from requirements in a TOML spec to a powertrain that "
-    "meets them, and the proof.",
-    rich_markup_mode=None,
-    pretty_exceptions_enable=False,
-    add_completion=True,
-    no_args_is_help=True,
-)
-
-from evcalc.cli_catalogue import CatalogueOpt, cells_app, motors_app  # noqa: E402
-
-app.add_typer(motors_app, name="motors", help="The motor catalogue.")
-app.add_typer(cells_app, name="cells", help="The cell catalogue.")
-
-from evcalc.cli_sweep import sweep_command  # noqa: E402
-
-app.command("sweep")(sweep_command)
-
-SpecArg = Annotated[
-    Path, typer.Argument(help="The vehicle spec (TOML).", metavar="SPEC", show_default=False)
-]
-JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable JSON on stdout.")]
-OutputOpt = Annotated[
-    Path | None,
-    typer.Option("--output", "-o", help="Write the report to FILE (atomically) instead."),
-]
-
 
 def _report(design: "Design", parts: tuple[str, ...], as_json: bool, output: Path | None) -> None:
-    from evcalc.cli_io import emit, emit_report
+    from evcalc.cli.io import emit, emit_report
 
     if as_json:
         from evcalc.report.data import design_dict, to_json
@@ -80,7 +50,6 @@ def _design(
         raise
 
 
-@app.command()
 def size(
     spec: SpecArg,
     catalogue: CatalogueOpt = None,
@@ -91,7 +60,7 @@ def size(
 
     Example: evcalc size specs/city-car.toml   (--json for data; exit 1 when infeasible)
     """
-    from evcalc.cli_io import reported_errors
+    from evcalc.cli.io import reported_errors
     from evcalc.pipeline import SIZE_STEPS
 
     with reported_errors():
@@ -100,20 +69,18 @@ def size(
         _report(design, parts, as_json, output)
 
 
-@app.command()
 def demand(spec: SpecArg, as_json: JsonOpt = False, output: OutputOpt = None) -> None:
     """Mass, road-load forces and the operating points (top speed, grade, acceleration,
     hill start).
 
     Example: evcalc demand specs/cargo-robot.toml --json
     """
-    from evcalc.cli_io import reported_errors
+    from evcalc.cli.io import reported_errors
 
     with reported_errors():
         _report(_design(spec, ("demand",)), ("mass", "demand"), as_json, output)
 
 
-@app.command()
 def pack(
     spec: SpecArg,
     motor: Annotated[
@@ -130,7 +97,7 @@ def pack(
 
     Example: evcalc pack specs/delivery-trike.toml --voltage "48 V"
     """
-    from evcalc.cli_io import reported_errors
+    from evcalc.cli.io import reported_errors
     from evcalc.pipeline import SIZE_STEPS
 
     with reported_errors():
@@ -138,7 +105,6 @@ def pack(
         _report(design, ("pack",), as_json, output)
 
 
-@app.command()
 def cycle(
     spec: SpecArg,
     cycle_name: Annotated[
@@ -171,7 +137,7 @@ def cycle(
 
     Example: evcalc cycle specs/city-car.toml --cycle us06 --plot us06.png --trace us06.csv
     """
-    from evcalc.cli_io import reported_errors
+    from evcalc.cli.io import reported_errors
 
     with reported_errors():
         _cycle(spec, cycle_name, plot, trace, catalogue, as_json, output)
@@ -186,7 +152,7 @@ def _cycle(
     as_json: bool,
     output: Path | None,
 ) -> None:
-    from evcalc.cli_io import emit, plot_format, save_plot
+    from evcalc.cli.io import emit, plot_format, save_plot
     from evcalc.pipeline import SIZE_STEPS, run
     from evcalc.spec import load_spec
 
@@ -215,72 +181,10 @@ def _cycle(
     _report(design, ("cycle",), as_json, output)
 
 
-@app.command()
-def check(
-    specs: Annotated[
-        list[Path],
-        typer.Argument(
-            help="Vehicle specs (TOML) to check.", metavar="SPEC...", show_default=False
-        ),
-    ],
-    output_format: Annotated[
-        str,
-        typer.Option(
-            "--format",
-            help="text | json | junit | github (workflow annotations) | markdown.",
-            metavar="FORMAT",
-            show_default=False,
-        ),
-    ] = "text",
-    catalogue: CatalogueOpt = None,
-    output: OutputOpt = None,
-) -> None:
-    """The design rules, as a CI step: exit 0 when every rule of every spec passes, 1 when
-    one fails or a design is infeasible, 2 on bad input (the other specs are still checked).
-
-    Example: evcalc check specs/*.toml --format github
-    """
-    from evcalc.cli_io import reported_errors
-
-    with reported_errors():
-        code = _check(specs, output_format, catalogue or [], output)
-    raise typer.Exit(code)
-
-
-def _check(
-    specs: list[Path], output_format: str, catalogue: list[Path], output: Path | None
-) -> int:
-    from evcalc.check import check_specs, exit_code
-    from evcalc.cli_io import echo_error, emit, emit_report
-    from evcalc.errors import UsageError
-    from evcalc.report import rules as report
-
-    if output_format not in report.FORMATS:
-        raise UsageError(
-            f'--format: given "{output_format}"; expected one of {", ".join(report.FORMATS)}'
-        )
-    outcomes = check_specs(specs, catalogue)
-    for o in outcomes:  # on stderr as in every command; the report lists them too
-        if o.error is not None:
-            echo_error(o.error)
-    if output_format == "text":
-        emit_report(lambda console: report.render_check(outcomes, console), output, width=120)
-    else:
-        render = {
-            "json": report.check_json,
-            "junit": report.check_junit,
-            "github": report.check_github,
-            "markdown": report.check_markdown,
-        }[output_format]
-        emit(render(outcomes), output)
-    return exit_code(outcomes)
-
-
 def _opt(help_text: str) -> Any:
     return typer.Option(help=help_text, show_default=False)
 
 
-@app.command()
 def rollover(
     spec: Annotated[
         Path | None, typer.Argument(help="A vehicle spec; or give the options below instead.")
@@ -315,7 +219,7 @@ def rollover(
         "mass": mass,
         "max_steering_angle": max_steering_angle,
     }
-    from evcalc.cli_io import reported_errors
+    from evcalc.cli.io import reported_errors
 
     with reported_errors():
         _rollover(spec, options, as_json, output)
@@ -324,7 +228,7 @@ def rollover(
 def _rollover(
     spec: Path | None, options: dict[str, str | None], as_json: bool, output: Path | None
 ) -> None:
-    from evcalc.cli_io import emit, emit_report
+    from evcalc.cli.io import emit, emit_report
     from evcalc.errors import UsageError
 
     if spec is not None:
@@ -360,124 +264,3 @@ def _number_or_text(value: str | None) -> object:
         return float(value)
     except ValueError:
         return value
-
-
-@app.command()
-def cycles(
-    names: Annotated[
-        list[str] | None,
-        typer.Argument(
-            help="Cycles to show: library names or CSV files (default: the whole library).",
-            metavar="[NAME|FILE.csv]...",
-            show_default=False,
-        ),
-    ] = None,
-    as_json: JsonOpt = False,
-    output: OutputOpt = None,
-) -> None:
-    """The cycle library: name, duration, distance, max and mean speed of each cycle.
-
-    Example: evcalc cycles wltc3b my-route.csv --json
-    """
-    from evcalc.cli_io import emit, emit_report, reported_errors
-
-    with reported_errors():
-        from evcalc.cycles import cycle_names, resolve_cycle
-        from evcalc.report.cycles import cycles_json, render_cycles
-
-        # a CSV file named here is read from the working directory
-        found = [
-            resolve_cycle(name, spec_file="", key="", folder=".") for name in names or cycle_names()
-        ]
-        if as_json:
-            emit(cycles_json(found), output)
-        else:
-            emit_report(lambda console: render_cycles(found, console), output, width=120)
-
-
-@app.command()
-def schema(
-    output: OutputOpt = None,
-    sweep: Annotated[
-        bool, typer.Option("--sweep", help="The schema of the sweep file instead.")
-    ] = False,
-) -> None:
-    """The JSON Schema of the spec format (for editors: taplo / Even Better TOML).
-
-    Example: evcalc schema -o evcalc-spec.schema.json
-    """
-    from evcalc.cli_io import emit, reported_errors
-    from evcalc.report.data import to_json
-    from evcalc.spec import spec_json_schema
-
-    with reported_errors():
-        if sweep:
-            from evcalc.sweep.model import sweep_json_schema
-
-            emit(to_json(sweep_json_schema()), output)
-            return
-        emit(to_json(spec_json_schema()), output)
-
-
-@app.command()
-def init(
-    path: Annotated[Path, typer.Argument(help="Where to write the spec.")] = Path("vehicle.toml"),
-    layout: Annotated[
-        str,
-        typer.Option(
-            "--layout",
-            help="four-wheeler (a compact car) | two-wheeler (a moped) | three-wheeler-delta "
-            "(a cargo trike) | three-wheeler-tadpole (a microcar).",
-        ),
-    ] = "four-wheeler",
-    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
-) -> None:
-    """Write a commented starter spec that sizes as it is (never overwrites without --force).
-
-    Example: evcalc init trike.toml --layout three-wheeler-delta && evcalc size trike.toml
-    """
-    from evcalc.cli_io import emit, reported_errors
-    from evcalc.errors import UsageError
-    from evcalc.starter import LAYOUTS, starter_spec
-
-    with reported_errors():
-        if layout not in LAYOUTS:
-            raise UsageError(f"--layout: given {layout!r}; expected one of {', '.join(LAYOUTS)}")
-        if path.exists() and not force:
-            raise UsageError(f"{path}: already exists; pass --force to overwrite it")
-        emit(starter_spec(layout), path)
-    typer.echo(f"wrote {path}; next: evcalc size {path}")
-
-
-def _version(value: bool) -> None:
-    if value:
-        from evcalc import __version__
-
-        typer.echo(f"evcalc {__version__}")
-        raise typer.Exit()
-
-
-@app.callback()
-def _options(
-    version: Annotated[
-        bool,
-        typer.Option(
-            "--version", callback=_version, is_eager=True, help="Print the version and exit."
-        ),
-    ] = False,
-) -> None:
-    """Design electric vehicles: from requirements in a TOML spec to a powertrain that meets
-    them, and the proof."""
-
-
-def main() -> None:
-    """Run the command line (the ``evcalc`` console script and ``python -m evcalc``)."""
-    # evcalc uses no pydantic plugins; pydantic's documented switch spares it the scan of
-    # every installed package's metadata for them on each start
-    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
-    # evcalc's arrays are small (a chunk of designs by a cycle's steps): BLAS threads would
-    # only cost start-up, where OpenBLAS starts one per core and they spin beside the main
-    # thread. A user's own setting is kept.
-    for threads in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(threads, "1")
-    app()

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from evcalc.cli_catalogue import CatalogueOpt
+from evcalc.cli.options import CatalogueOpt
 
 if TYPE_CHECKING:
     from evcalc.sweep.plan import Plan
@@ -16,7 +16,7 @@ INTERRUPTED = 130
 """Exit code of an interrupted sweep (128 + SIGINT, as shells report it)."""
 
 
-def sweep_command(
+def sweep(
     files: Annotated[
         list[Path],
         typer.Argument(
@@ -115,7 +115,7 @@ def sweep_command(
     Example: evcalc sweep specs/city-car.toml --vary "battery.parallel=24:40:2" --fix-sized
     --pareto mass,energy
     """
-    from evcalc.cli_io import reported_errors
+    from evcalc.cli.io import reported_errors
 
     with reported_errors():
         code = _sweep(
@@ -207,7 +207,7 @@ def _sweep(
     catalogue: list[Path],
     as_json: bool,
 ) -> int:
-    from evcalc.cli_io import plot_format
+    from evcalc.cli.io import plot_format
     from evcalc.errors import UsageError
     from evcalc.sweep.engine import run_sweep
     from evcalc.sweep.evaluate import FIGURES
@@ -266,7 +266,7 @@ def _finish(
     kind: str | None,
     as_json: bool,
 ) -> int:
-    from evcalc.cli_io import save_plot
+    from evcalc.cli.io import save_plot
     from evcalc.report.sweep import front_json, front_table, plot_front, summary
 
     if outcome.interrupted:

@@ -1,0 +1,93 @@
+"""``evcalc cycles``, ``init`` and ``schema``: the cycle library and the files evcalc reads,
+listed, started and described. Only typer at module level."""
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from evcalc.cli.options import JsonOpt, OutputOpt
+
+
+def cycles(
+    names: Annotated[
+        list[str] | None,
+        typer.Argument(
+            help="Cycles to show: library names or CSV files (default: the whole library).",
+            metavar="[NAME|FILE.csv]...",
+            show_default=False,
+        ),
+    ] = None,
+    as_json: JsonOpt = False,
+    output: OutputOpt = None,
+) -> None:
+    """The cycle library: name, duration, distance, max and mean speed of each cycle.
+
+    Example: evcalc cycles wltc3b my-route.csv --json
+    """
+    from evcalc.cli.io import emit, emit_report, reported_errors
+
+    with reported_errors():
+        from evcalc.cycles import cycle_names, resolve_cycle
+        from evcalc.report.cycles import cycles_json, render_cycles
+
+        # a CSV file named here is read from the working directory
+        found = [
+            resolve_cycle(name, spec_file="", key="", folder=".") for name in names or cycle_names()
+        ]
+        if as_json:
+            emit(cycles_json(found), output)
+        else:
+            emit_report(lambda console: render_cycles(found, console), output, width=120)
+
+
+def schema(
+    output: OutputOpt = None,
+    sweep: Annotated[
+        bool, typer.Option("--sweep", help="The schema of the sweep file instead.")
+    ] = False,
+) -> None:
+    """The JSON Schema of the spec format (for editors: taplo / Even Better TOML).
+
+    Example: evcalc schema -o evcalc-spec.schema.json
+    """
+    from evcalc.cli.io import emit, reported_errors
+    from evcalc.report.data import to_json
+    from evcalc.spec import spec_json_schema
+
+    with reported_errors():
+        if sweep:
+            from evcalc.sweep.model import sweep_json_schema
+
+            emit(to_json(sweep_json_schema()), output)
+            return
+        emit(to_json(spec_json_schema()), output)
+
+
+def init(
+    path: Annotated[Path, typer.Argument(help="Where to write the spec.")] = Path("vehicle.toml"),
+    layout: Annotated[
+        str,
+        typer.Option(
+            "--layout",
+            help="four-wheeler (a compact car) | two-wheeler (a moped) | three-wheeler-delta "
+            "(a cargo trike) | three-wheeler-tadpole (a microcar).",
+        ),
+    ] = "four-wheeler",
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
+) -> None:
+    """Write a commented starter spec that sizes as it is (never overwrites without --force).
+
+    Example: evcalc init trike.toml --layout three-wheeler-delta && evcalc size trike.toml
+    """
+    from evcalc.cli.io import emit, reported_errors
+    from evcalc.errors import UsageError
+    from evcalc.starter import LAYOUTS, starter_spec
+
+    with reported_errors():
+        if layout not in LAYOUTS:
+            raise UsageError(f"--layout: given {layout!r}; expected one of {', '.join(LAYOUTS)}")
+        if path.exists() and not force:
+            raise UsageError(f"{path}: already exists; pass --force to overwrite it")
+        emit(starter_spec(layout), path)
+    typer.echo(f"wrote {path}; next: evcalc size {path}")
