@@ -11,7 +11,8 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from evcalc.cli.io import reported_errors
-from evcalc.cli.options import CatalogueOpt, JsonOpt, OutputOpt
+from evcalc.cli.options import CatalogueOpt, FormatOpt, JsonOpt, OutputOpt
+from evcalc.report.formats import Renderer, Report, choose_format
 
 if TYPE_CHECKING:
     from evcalc.catalogue.loader import Catalogue
@@ -48,15 +49,12 @@ def _quantity(option: str, text: str | None, kind: str) -> float | None:
 
 
 def _emit(
-    as_json: bool, output: Path | None, json_text: Callable[[], str], render: _Render
+    renderer: Renderer, output: Path | None, json_text: Callable[[], str], render: _Render
 ) -> None:
-    """Write JSON or the rendered tables to stdout or, atomically, to ``output``."""
-    from evcalc.cli.io import emit, emit_report
+    """Write the tables or the JSON to stdout or, atomically, to ``output``."""
+    from evcalc.cli.io import print_report
 
-    if as_json:
-        emit(json_text(), output)
-    else:
-        emit_report(render, output, width=120)
+    print_report(renderer, Report(json=json_text, sheet=render, width=120), output)
 
 
 @motors_app.command("list")
@@ -78,6 +76,7 @@ def list_motors(
         str | None,
         typer.Option("--type", help="Only motors of this type: bldc, pmsm, induction, brushed-dc."),
     ] = None,
+    output_format: FormatOpt = None,
     as_json: JsonOpt = False,
     output: OutputOpt = None,
 ) -> None:
@@ -86,6 +85,7 @@ def list_motors(
     Example: evcalc motors list --min-power "10 kW" --max-power "60 kW" --voltage "96 V"
     """
     with reported_errors():
+        renderer = choose_format(output_format, as_json)
         from evcalc.catalogue.models import MOTOR_TYPES
         from evcalc.errors import UsageError
         from evcalc.report.catalogue import catalogue_json, render_motors
@@ -98,13 +98,14 @@ def list_motors(
         found = _load(catalogue).find_motors(
             min_power=low, max_power=high, voltage=volts, motor_type=motor_type
         )
-        _emit(as_json, output, lambda: catalogue_json(found), lambda c: render_motors(found, c))
+        _emit(renderer, output, lambda: catalogue_json(found), lambda c: render_motors(found, c))
 
 
 @motors_app.command("show")
 def show_motor(
     motor_id: IdArg,
     catalogue: CatalogueOpt = None,
+    output_format: FormatOpt = None,
     as_json: JsonOpt = False,
     output: OutputOpt = None,
 ) -> None:
@@ -113,6 +114,7 @@ def show_motor(
     Example: evcalc motors show ato-bldc-750r3
     """
     with reported_errors():
+        renderer = choose_format(output_format, as_json)
         from evcalc.report.catalogue import entry_json, render_motor
         from evcalc.sizing.motor_model import dc_fit
 
@@ -121,7 +123,7 @@ def show_motor(
         file = loaded.files[motor_id]
         fit = dc_fit(entry)
         _emit(
-            as_json,
+            renderer,
             output,
             lambda: entry_json(entry, fit),
             lambda c: render_motor(entry, c, file, fit),
@@ -136,8 +138,9 @@ def list_cells(
     ] = None,
     cell_format: Annotated[
         str | None,
-        typer.Option("--format", help="Only cells of this format (18650, 21700, pouch ...)."),
+        typer.Option("--cell-format", help="Only cells of this format (18650, 21700, pouch ...)."),
     ] = None,
+    output_format: FormatOpt = None,
     as_json: JsonOpt = False,
     output: OutputOpt = None,
 ) -> None:
@@ -146,16 +149,20 @@ def list_cells(
     Example: evcalc cells list --chemistry LFP
     """
     with reported_errors():
+        # --format was this filter's name before every report took --format
+        hint = f" (cells of a format: --cell-format {output_format})"
+        renderer = choose_format(output_format, as_json, hint=hint)
         from evcalc.report.catalogue import catalogue_json, render_cells
 
         found = _load(catalogue).find_cells(chemistry=chemistry, cell_format=cell_format)
-        _emit(as_json, output, lambda: catalogue_json(found), lambda c: render_cells(found, c))
+        _emit(renderer, output, lambda: catalogue_json(found), lambda c: render_cells(found, c))
 
 
 @cells_app.command("show")
 def show_cell(
     cell_id: IdArg,
     catalogue: CatalogueOpt = None,
+    output_format: FormatOpt = None,
     as_json: JsonOpt = False,
     output: OutputOpt = None,
 ) -> None:
@@ -164,9 +171,10 @@ def show_cell(
     Example: evcalc cells show samsung-inr18650-25r
     """
     with reported_errors():
+        renderer = choose_format(output_format, as_json)
         from evcalc.report.catalogue import entry_json, render_cell
 
         loaded = _load(catalogue)
         entry = loaded.cell(cell_id)
         file = loaded.files[cell_id]
-        _emit(as_json, output, lambda: entry_json(entry), lambda c: render_cell(entry, c, file))
+        _emit(renderer, output, lambda: entry_json(entry), lambda c: render_cell(entry, c, file))

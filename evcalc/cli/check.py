@@ -2,11 +2,16 @@
 :func:`evcalc.check.check_specs`; the reports are :mod:`evcalc.report.rules`."""
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from evcalc.cli.options import CatalogueOpt, OutputOpt
+from evcalc.cli.options import CatalogueOpt, JsonOpt, OutputOpt
+from evcalc.report.formats import CHECK_FORMATS, Renderer, Report, choose_format, format_help
+
+if TYPE_CHECKING:
+    from evcalc.check import Outcome
+    from evcalc.report.sheet import Printer
 
 
 def check(
@@ -17,14 +22,15 @@ def check(
         ),
     ],
     output_format: Annotated[
-        str,
+        str | None,
         typer.Option(
             "--format",
-            help="text | json | junit | github (workflow annotations) | markdown.",
+            help=f"The report's format: {format_help(CHECK_FORMATS)}.",
             metavar="FORMAT",
             show_default=False,
         ),
-    ] = "text",
+    ] = None,
+    as_json: JsonOpt = False,
     catalogue: CatalogueOpt = None,
     output: OutputOpt = None,
 ) -> None:
@@ -36,34 +42,34 @@ def check(
     from evcalc.cli.io import reported_errors
 
     with reported_errors():
-        code = _check(specs, output_format, catalogue or [], output)
+        renderer = choose_format(output_format, as_json, CHECK_FORMATS)
+        code = _check(specs, renderer, catalogue or [], output)
     raise typer.Exit(code)
 
 
 def _check(
-    specs: list[Path], output_format: str, catalogue: list[Path], output: Path | None
+    specs: list[Path], renderer: Renderer, catalogue: list[Path], output: Path | None
 ) -> int:
     from evcalc.check import check_specs, exit_code
-    from evcalc.cli.io import echo_error, emit, emit_report
-    from evcalc.errors import UsageError
-    from evcalc.report import rules as report
+    from evcalc.cli.io import echo_error, print_report
 
-    if output_format not in report.FORMATS:
-        raise UsageError(
-            f'--format: given "{output_format}"; expected one of {", ".join(report.FORMATS)}'
-        )
     outcomes = check_specs(specs, catalogue)
     for o in outcomes:  # on stderr as in every command; the report lists them too
         if o.error is not None:
             echo_error(o.error)
-    if output_format == "text":
-        emit_report(lambda console: report.render_check(outcomes, console), output, width=120)
-    else:
-        render = {
-            "json": report.check_json,
-            "junit": report.check_junit,
-            "github": report.check_github,
-            "markdown": report.check_markdown,
-        }[output_format]
-        emit(render(outcomes), output)
+    print_report(renderer, _check_report(outcomes), output)
     return exit_code(outcomes)
+
+
+def _check_report(outcomes: list["Outcome"]) -> Report:
+    def data() -> str:
+        from evcalc.report.rules import check_json
+
+        return check_json(outcomes)
+
+    def sheet(console: "Printer") -> None:
+        from evcalc.report.rules import render_check
+
+        render_check(outcomes, console)
+
+    return Report(json=data, sheet=sheet, width=120, outcomes=outcomes)

@@ -6,23 +6,54 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from evcalc.cli.options import CatalogueOpt, JsonOpt, OutputOpt, SpecArg
+from evcalc.cli.options import CatalogueOpt, FormatOpt, JsonOpt, OutputOpt, SpecArg
+from evcalc.report.formats import Renderer, Report, choose_format
 
 if TYPE_CHECKING:
     from evcalc.pipeline import Design
+    from evcalc.report.sheet import Printer
+    from evcalc.sizing.stability import Stability
 
 
-def _report(design: "Design", parts: tuple[str, ...], as_json: bool, output: Path | None) -> None:
-    from evcalc.cli.io import emit, emit_report
+def _design_report(design: "Design", parts: tuple[str, ...]) -> Report:
+    """The ``parts`` of a design, as the text report and the JSON show them."""
 
-    if as_json:
+    def data() -> str:
         from evcalc.report.data import design_dict, to_json
 
-        emit(to_json(design_dict(design, parts)), output)
-    else:
+        return to_json(design_dict(design, parts))
+
+    def sheet(console: "Printer") -> None:
         from evcalc.report.terminal import render_design
 
-        emit_report(lambda console: render_design(design, console, parts), output)
+        render_design(design, console, parts)
+
+    return Report(json=data, sheet=sheet)
+
+
+def _stability_report(stab: "Stability") -> Report:
+    """The limits of a geometry given as options (no spec, so no margins)."""
+
+    def data() -> str:
+        from evcalc.report.data import stability_only_dict, to_json
+
+        return to_json(stability_only_dict(stab))
+
+    def sheet(console: "Printer") -> None:
+        from evcalc.report.terminal import render_stability
+
+        render_stability(stab, {}, console)
+
+    return Report(json=data, sheet=sheet)
+
+
+def _report(
+    design: "Design", parts: tuple[str, ...], renderer: Renderer, output: Path | None
+) -> None:
+    """Print the design's ``parts``; exit 1 when it is infeasible or a rule fails."""
+    from evcalc.cli.io import print_report
+
+    print_report(renderer, _design_report(design, parts), output)
     failed = "rules" in parts and design.rules is not None and not design.rules.passed
     if not design.feasible or failed:
         raise typer.Exit(1)
@@ -53,6 +84,7 @@ def _design(
 def size(
     spec: SpecArg,
     catalogue: CatalogueOpt = None,
+    output_format: FormatOpt = None,
     as_json: JsonOpt = False,
     output: OutputOpt = None,
 ) -> None:
@@ -64,12 +96,18 @@ def size(
     from evcalc.pipeline import SIZE_STEPS
 
     with reported_errors():
+        renderer = choose_format(output_format, as_json)
         design = _design(spec, SIZE_STEPS, catalogue)
         parts = ("mass", "stability", "demand", "motor", "pack", "cycle", "rules")
-        _report(design, parts, as_json, output)
+        _report(design, parts, renderer, output)
 
 
-def demand(spec: SpecArg, as_json: JsonOpt = False, output: OutputOpt = None) -> None:
+def demand(
+    spec: SpecArg,
+    output_format: FormatOpt = None,
+    as_json: JsonOpt = False,
+    output: OutputOpt = None,
+) -> None:
     """Mass, road-load forces and the operating points (top speed, grade, acceleration,
     hill start).
 
@@ -78,7 +116,8 @@ def demand(spec: SpecArg, as_json: JsonOpt = False, output: OutputOpt = None) ->
     from evcalc.cli.io import reported_errors
 
     with reported_errors():
-        _report(_design(spec, ("demand",)), ("mass", "demand"), as_json, output)
+        renderer = choose_format(output_format, as_json)
+        _report(_design(spec, ("demand",)), ("mass", "demand"), renderer, output)
 
 
 def pack(
@@ -90,6 +129,7 @@ def pack(
         str | None, typer.Option("--voltage", help='Nominal pack voltage target, e.g. "48 V".')
     ] = None,
     catalogue: CatalogueOpt = None,
+    output_format: FormatOpt = None,
     as_json: JsonOpt = False,
     output: OutputOpt = None,
 ) -> None:
@@ -101,8 +141,9 @@ def pack(
     from evcalc.pipeline import SIZE_STEPS
 
     with reported_errors():
+        renderer = choose_format(output_format, as_json)
         design = _design(spec, SIZE_STEPS, catalogue, motor=motor, voltage=voltage)
-        _report(design, ("pack",), as_json, output)
+        _report(design, ("pack",), renderer, output)
 
 
 def cycle(
@@ -129,6 +170,7 @@ def cycle(
         ),
     ] = None,
     catalogue: CatalogueOpt = None,
+    output_format: FormatOpt = None,
     as_json: JsonOpt = False,
     output: OutputOpt = None,
 ) -> None:
@@ -140,7 +182,8 @@ def cycle(
     from evcalc.cli.io import reported_errors
 
     with reported_errors():
-        _cycle(spec, cycle_name, plot, trace, catalogue, as_json, output)
+        renderer = choose_format(output_format, as_json)
+        _cycle(spec, cycle_name, plot, trace, catalogue, renderer, output)
 
 
 def _cycle(
@@ -149,7 +192,7 @@ def _cycle(
     plot: Path | None,
     trace: Path | None,
     catalogue: list[Path] | None,
-    as_json: bool,
+    renderer: Renderer,
     output: Path | None,
 ) -> None:
     from evcalc.cli.io import emit, plot_format, save_plot
@@ -178,7 +221,7 @@ def _cycle(
             "(the reasons follow)",
             err=True,
         )
-    _report(design, ("cycle",), as_json, output)
+    _report(design, ("cycle",), renderer, output)
 
 
 def _opt(help_text: str) -> Any:
@@ -199,6 +242,7 @@ def rollover(
     braked_axle: Annotated[str | None, _opt("front | rear | all [default all]")] = None,
     mass: Annotated[str | None, _opt("total mass, for axle loads")] = None,
     max_steering_angle: Annotated[str | None, _opt('e.g. "35 deg", for the turn radius')] = None,
+    output_format: FormatOpt = None,
     as_json: JsonOpt = False,
     output: OutputOpt = None,
 ) -> None:
@@ -222,20 +266,20 @@ def rollover(
     from evcalc.cli.io import reported_errors
 
     with reported_errors():
-        _rollover(spec, options, as_json, output)
+        _rollover(spec, options, choose_format(output_format, as_json), output)
 
 
 def _rollover(
-    spec: Path | None, options: dict[str, str | None], as_json: bool, output: Path | None
+    spec: Path | None, options: dict[str, str | None], renderer: Renderer, output: Path | None
 ) -> None:
-    from evcalc.cli.io import emit, emit_report
+    from evcalc.cli.io import print_report
     from evcalc.errors import UsageError
 
     if spec is not None:
         given = [f"--{k.replace('_', '-')}" for k, v in options.items() if v is not None]
         if given:
             raise UsageError(f"give a spec or geometry options, not both ({', '.join(given)})")
-        _report(_design(spec, ("stability",)), ("stability",), as_json, output)
+        _report(_design(spec, ("stability",)), ("stability",), renderer, output)
         return
     from evcalc.sizing.stability import Geometry, stability_limits
     from evcalc.spec import parse_stability_options
@@ -246,14 +290,7 @@ def _rollover(
         )
     numeric = {k: _number_or_text(v) for k, v in options.items()}
     stab = stability_limits(Geometry.from_options(parse_stability_options(numeric)))
-    if as_json:
-        from evcalc.report.data import stability_only_dict, to_json
-
-        emit(to_json(stability_only_dict(stab)), output)
-        return
-    from evcalc.report.terminal import render_stability
-
-    emit_report(lambda console: render_stability(stab, {}, console), output)
+    print_report(renderer, _stability_report(stab), output)
 
 
 def _number_or_text(value: str | None) -> object:

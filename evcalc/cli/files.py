@@ -6,7 +6,8 @@ from typing import Annotated
 
 import typer
 
-from evcalc.cli.options import JsonOpt, OutputOpt
+from evcalc.cli.options import FormatOpt, JsonOpt, OutputOpt
+from evcalc.report.formats import Report, choose_format
 
 
 def cycles(
@@ -18,6 +19,7 @@ def cycles(
             show_default=False,
         ),
     ] = None,
+    output_format: FormatOpt = None,
     as_json: JsonOpt = False,
     output: OutputOpt = None,
 ) -> None:
@@ -25,9 +27,10 @@ def cycles(
 
     Example: evcalc cycles wltc3b my-route.csv --json
     """
-    from evcalc.cli.io import emit, emit_report, reported_errors
+    from evcalc.cli.io import print_report, reported_errors
 
     with reported_errors():
+        renderer = choose_format(output_format, as_json)
         from evcalc.cycles import cycle_names, resolve_cycle
         from evcalc.report.cycles import cycles_json, render_cycles
 
@@ -35,10 +38,12 @@ def cycles(
         found = [
             resolve_cycle(name, spec_file="", key="", folder=".") for name in names or cycle_names()
         ]
-        if as_json:
-            emit(cycles_json(found), output)
-        else:
-            emit_report(lambda console: render_cycles(found, console), output, width=120)
+        report = Report(
+            json=lambda: cycles_json(found),
+            sheet=lambda console: render_cycles(found, console),
+            width=120,
+        )
+        print_report(renderer, report, output)
 
 
 def schema(

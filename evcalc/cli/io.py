@@ -16,6 +16,7 @@ from evcalc.text import printable
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from evcalc.report.formats import Renderer, Report
     from evcalc.report.sheet import Printer
 
 
@@ -90,6 +91,16 @@ def emit_report(render: Callable[[Printer], None], output: Path | None, width: i
         show(page.text)
     else:
         emit(plain(page.text), output)
+
+
+def print_report(renderer: Renderer, report: Report, output: Path | None) -> None:
+    """A report in the format of ``renderer``, to stdout or atomically to ``output``."""
+    out = renderer.render(report)
+    if out.page is not None:
+        emit_report(out.page, output, out.width)
+    else:
+        assert out.text is not None, "a renderer makes text or a page"
+        emit(out.text, output)
 
 
 def plot_format(path: Path, option: str = "--plot") -> str:

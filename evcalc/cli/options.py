@@ -5,6 +5,8 @@ from typing import Annotated
 
 import typer
 
+from evcalc.report.formats import REPORT_FORMATS, format_help
+
 SpecArg = Annotated[
     Path, typer.Argument(help="The vehicle spec (TOML).", metavar="SPEC", show_default=False)
 ]
@@ -18,7 +20,18 @@ CatalogueOpt = Annotated[
         show_default=False,
     ),
 ]
-JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable JSON on stdout.")]
+FormatOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--format",
+        help=f"The report's format: {format_help(REPORT_FORMATS)}.",
+        metavar="FORMAT",
+        show_default=False,
+    ),
+]
+JsonOpt = Annotated[
+    bool, typer.Option("--json", help="The same as --format json: machine-readable JSON.")
+]
 OutputOpt = Annotated[
     Path | None,
     typer.Option("--output", "-o", help="Write the report to FILE (atomically) instead."),

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from evcalc.cli.options import CatalogueOpt
+from evcalc.report.formats import REPORT_FORMATS, Renderer, Report, choose_format, format_help
 
 if TYPE_CHECKING:
     from evcalc.sweep.plan import Plan
@@ -105,8 +106,21 @@ def sweep(
         ),
     ] = None,
     catalogue: CatalogueOpt = None,
+    output_format: Annotated[
+        str | None,
+        typer.Option(
+            "--format",
+            help=f"The format of the summary and the front, on stdout: "
+            f"{format_help(REPORT_FORMATS)}.",
+            metavar="FORMAT",
+            show_default=False,
+        ),
+    ] = None,
     as_json: Annotated[
-        bool, typer.Option("--json", help="The summary and the front as JSON on stdout.")
+        bool,
+        typer.Option(
+            "--json", help="The same as --format json: the summary and the front as JSON."
+        ),
     ] = False,
 ) -> None:
     """A trade study: every combination of the varied keys sized and checked on the drive
@@ -118,6 +132,7 @@ def sweep(
     from evcalc.cli.io import reported_errors
 
     with reported_errors():
+        renderer = choose_format(output_format, as_json)
         code = _sweep(
             files,
             vary or [],
@@ -132,7 +147,7 @@ def sweep(
             plot,
             plot_axes,
             catalogue or [],
-            as_json,
+            renderer,
         )
     if code:
         raise typer.Exit(code)
@@ -205,7 +220,7 @@ def _sweep(
     plot: Path | None,
     plot_axes: str | None,
     catalogue: list[Path],
-    as_json: bool,
+    renderer: Renderer,
 ) -> int:
     from evcalc.cli.io import plot_format
     from evcalc.errors import UsageError
@@ -228,7 +243,7 @@ def _sweep(
     front = Front(objectives or axes, [a.name for a in axes])
     columns = [("design", "int"), *_input_types(plan).items(), *FIGURES]
     writer = open_writer(path, columns)
-    progress, stop = _progress(plan.count, as_json)
+    progress, stop = _progress(plan.count, quiet=renderer.name == "json")
     try:
         try:
             outcome = run_sweep(
@@ -244,7 +259,7 @@ def _sweep(
                 stop()
             finally:
                 writer.close()
-        return _finish(plan, outcome, path, front, objectives, axes, plot, kind, as_json)
+        return _finish(plan, outcome, path, front, objectives, axes, plot, kind, renderer)
     except KeyboardInterrupt:
         # Ctrl-C after the sweep's own handling (the last chunk written, the file closing or
         # the summary printing): still an interruption, not a traceback or click's exit 1
@@ -264,10 +279,10 @@ def _finish(
     axes: list[Any],
     plot: Path | None,
     kind: str | None,
-    as_json: bool,
+    renderer: Renderer,
 ) -> int:
     from evcalc.cli.io import save_plot
-    from evcalc.report.sweep import front_json, front_table, plot_front, summary
+    from evcalc.report.sweep import plot_front, summary_json, summary_text
 
     if outcome.interrupted:
         last = f"designs 0 to {outcome.written - 1}" if outcome.written else "no design"
@@ -279,24 +294,14 @@ def _finish(
         return INTERRUPTED
     if plot is not None and kind is not None:
         save_plot(plot_front(front, axes, plan.name), plot, kind)
-    if as_json:
-        import json
-
-        data = {
-            "designs": outcome.written,
-            "feasible": outcome.feasible,
-            "batch": outcome.batch,
-            "seconds": outcome.seconds,
-            "output": str(path),
-            "front": front_json(front) if objectives else None,
-        }
-        typer.echo(json.dumps(data, indent=2, allow_nan=False))
-    else:
-        if objectives:
-            typer.echo(front_table(front, plan.keys))
-        typer.echo(summary(outcome, path, plan.groups), nl=False)
-        if plot is not None:
-            typer.echo(f"front drawn to {plot}")
+    shown = front if objectives else None
+    report = Report(
+        json=lambda: summary_json(outcome, path, shown),
+        lines=lambda: summary_text(outcome, path, plan.groups, shown, plan.keys, plot),
+    )
+    text = renderer.render(report).text
+    assert text is not None, "a sweep's summary is text in every format"
+    typer.echo(text, nl=False)
     return 0 if outcome.feasible else 1
 
 

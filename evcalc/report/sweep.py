@@ -77,6 +77,39 @@ def front_json(front: Front) -> list[dict[str, Any]]:
     return front.sorted_rows()
 
 
+def summary_text(
+    outcome: Outcome,
+    output: Path,
+    groups: int,
+    front: Front | None,
+    keys: Sequence[str],
+    plot: Path | None = None,
+) -> str:
+    """The text report of a sweep: the front's table (``front`` None: no objectives), the
+    summary, and where the plot went."""
+    text = "" if front is None else front_table(front, keys) + "\n"
+    text += summary(outcome, output, groups)
+    if plot is not None:
+        text += f"front drawn to {plot}\n"
+    return text
+
+
+def summary_json(outcome: Outcome, output: Path, front: Front | None) -> str:
+    """The summary and the front (``front`` None: no objectives, null) as deterministic JSON
+    text, but for the seconds the sweep took."""
+    import json
+
+    data = {
+        "designs": outcome.written,
+        "feasible": outcome.feasible,
+        "batch": outcome.batch,
+        "seconds": outcome.seconds,
+        "output": str(output),
+        "front": None if front is None else front_json(front),
+    }
+    return json.dumps(data, indent=2, allow_nan=False) + "\n"
+
+
 def plot_front(front: Front, axes: Sequence[Objective], title: str) -> Figure:
     """The feasible cloud of two figures and the Pareto front over them (a matplotlib figure,
     for :func:`evcalc.cli.io.save_plot`)."""

@@ -227,7 +227,7 @@ def test_cells_list_and_json() -> None:
     assert r25["size_m"] == pytest.approx([0.01833, 0.06485])
     assert r25["max_discharge_current_a"] == pytest.approx(20.0)
     assert r25["energy_wh"] == pytest.approx(9.0)
-    lfp = json_of("cells", "list", "--chemistry", "LFP", "--format", "prismatic")
+    lfp = json_of("cells", "list", "--chemistry", "LFP", "--cell-format", "prismatic")
     assert lfp and all(d["chemistry"] == "LFP" and d["format"] == "prismatic" for d in lfp)
 
 
