@@ -1,0 +1,40 @@
+"""``[battery]``: the cell (or the choice), the pack's voltage and counts, and how its
+energy is sized."""
+
+from typing import Annotated, Literal
+
+from pydantic import BeforeValidator, Field, StrictBool, WithJsonSchema
+
+from evcalc.spec.base import Fraction, Speed, Table
+from evcalc.validation import Q
+
+
+def _auto_or_count(value: object) -> object:
+    if value == "auto":
+        return value
+    if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 100_000:
+        raise ValueError('expected "auto" or a whole number of cells, 1 to 100000')
+    return value
+
+
+AutoCount = Annotated[
+    int | Literal["auto"],
+    BeforeValidator(_auto_or_count),
+    WithJsonSchema({"anyOf": [{"type": "integer", "minimum": 1}, {"const": "auto"}]}),
+]
+
+
+class Battery(Table):
+    cell: str = "auto"
+    voltage: Annotated[float | Literal["auto"], Q("voltage", gt=0, auto="auto")] = "auto"
+    series: AutoCount = "auto"
+    parallel: AutoCount = "auto"
+    usable_fraction: Fraction = 0.9
+    energy_method: Literal["cycle", "constant-speed", "rated-power"] = "cycle"
+    stop_start_factor: Annotated[float, Q("count", ge=1)] = 1.1
+    efficiency: Fraction = 0.95
+    pack_mass_factor: Annotated[float, Q("count", ge=1)] = 1.4
+    pack_in_curb_mass: StrictBool = True
+    cruise_speed: Speed | None = Field(
+        default=None, description="constant-speed method; default: the top speed"
+    )

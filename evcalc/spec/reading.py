@@ -1,0 +1,119 @@
+"""Reading a spec: TOML to a validated :class:`~evcalc.spec.model.Spec` (with the checks
+that involve more than one key), the command line's overrides, and the JSON Schema."""
+
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from evcalc.errors import InputError
+from evcalc.spec.model import Spec
+from evcalc.units import KMH
+from evcalc.validation import Q, input_error, read_toml
+
+
+def parse_spec(data: dict[str, Any], file: str = "<spec>") -> Spec:
+    """Validate a parsed TOML table as a spec; raise InputError with the key path."""
+    try:
+        spec = Spec.model_validate(data)
+    except ValidationError as exc:
+        raise input_error(exc, file, Spec) from None
+    _cross_check(spec, file)
+    return spec
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Read and validate a spec file."""
+    path = Path(path)
+    spec = parse_spec(read_toml(path), str(path))
+    if not spec.name:
+        spec = spec.model_copy(update={"name": path.stem})
+    return spec
+
+
+def _cross_check(spec: Spec, file: str) -> None:
+    """Checks that involve more than one key."""
+    v = spec.vehicle
+    if v.cg_to_front_axle > v.wheelbase:
+        raise InputError(
+            f"expected a distance within the wheelbase (0 to {v.wheelbase:g} m); "
+            "the CG lies outside the wheelbase",
+            file=file,
+            key="vehicle.cg_to_front_axle",
+            given=f"{v.cg_to_front_axle:g} m",
+        )
+    wheels = {"two-wheeler": 2, "three-wheeler-delta": 3, "three-wheeler-tadpole": 3}
+    if v.wheels is not None and v.wheels != wheels.get(v.layout, v.wheels if v.wheels >= 4 else 4):
+        raise InputError(
+            f"expected {wheels.get(v.layout, 'at least 4')} wheels for a {v.layout}",
+            file=file,
+            key="vehicle.wheels",
+            given=v.wheels,
+        )
+    if v.layout != "two-wheeler" and v.track is None:
+        raise InputError(
+            f"missing; a {v.layout} needs its track (the two-wheel axle's, for a three-wheeler)",
+            file=file,
+            key="vehicle.track",
+        )
+    req = spec.requirements
+    top = req.top_speed
+    faster = [
+        ("requirements.grade.speed", None if req.grade is None else req.grade.speed, "climb"),
+        (
+            "requirements.acceleration.to",
+            None if req.acceleration is None else req.acceleration.to,
+            "target of the 0-to-v time",
+        ),
+        ("requirements.turn.speed", None if req.turn is None else req.turn.speed, "turn"),
+    ]
+    for key, speed, what in faster:
+        if speed is not None and speed > top * (1 + 1e-9):
+            raise InputError(
+                f"expected at most the top speed ({top / KMH:.4g} km/h): the {what} cannot be "
+                "faster than the vehicle; raise requirements.top_speed or lower this one",
+                file=file,
+                key=key,
+                given=f"{speed / KMH:.4g} km/h",
+            )
+    acc = spec.requirements.acceleration
+    if acc is not None:
+        timed = acc.to is not None or acc.time is not None
+        if acc.rate is not None and timed:
+            raise InputError(
+                "expected either { to, time } or { rate }, not both",
+                file=file,
+                key="requirements.acceleration",
+            )
+        if acc.rate is None and (acc.to is None or acc.time is None):
+            missing = "time" if acc.to is not None else "to"
+            raise InputError(
+                "missing; a 0-to-v requirement needs both to and time (or give rate instead)",
+                file=file,
+                key=f"requirements.acceleration.{missing}",
+            )
+
+
+def spec_json_schema() -> dict[str, Any]:
+    """The JSON Schema of spec format 1."""
+    schema = Spec.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "evcalc vehicle spec, format 1"
+    return schema
+
+
+def with_overrides(spec: Spec, *, motor: str | None = None, voltage: str | None = None) -> Spec:
+    """The spec with ``powertrain.motor`` and ``battery.voltage`` replaced from options."""
+    if motor is not None:
+        spec = spec.model_copy(
+            update={"powertrain": spec.powertrain.model_copy(update={"motor": motor})}
+        )
+    if voltage is not None:
+        try:
+            volts = Q("voltage", gt=0)._parse(voltage)
+        except ValueError as exc:
+            raise InputError(str(exc), key="--voltage", given=voltage) from None
+        spec = spec.model_copy(
+            update={"battery": spec.battery.model_copy(update={"voltage": volts})}
+        )
+    return spec

@@ -1,0 +1,159 @@
+"""``[requirements]``: what the vehicle must do (top speed, acceleration, grade, hill
+start, range, turn) and the drive cycle it is checked on."""
+
+import difflib
+from typing import Annotated, Any, Self
+
+from pydantic import (
+    BeforeValidator,
+    Discriminator,
+    Field,
+    GetJsonSchemaHandler,
+    StrictInt,
+    Tag,
+    model_validator,
+)
+from pydantic_core import core_schema
+
+from evcalc.spec.base import Length, Speed, Table
+from evcalc.validation import Q
+
+# the built-in cycles, as evcalc.cycles.cycle_names() lists them (a test keeps the two equal;
+# the spec does not import the cycle library, which needs numpy)
+_WLTC_PHASES = ("low", "medium", "high", "extra-high")
+CYCLE_NAMES: tuple[str, ...] = (
+    "udds",
+    "ftp75",
+    "hwfet",
+    "us06",
+    *(name for c in ("wltc3a", "wltc3b") for name in (c, *(f"{c}-{p}" for p in _WLTC_PHASES))),
+    "wmtc",
+    "nedc",
+    "ece15",
+    "eudc",
+)
+_CYCLE_LIST = (
+    "udds, ftp75, hwfet, us06, wltc3a, wltc3b (and their phases, e.g. wltc3b-low), wmtc, "
+    "nedc, ece15, eudc"
+)
+
+
+class AccelerationRequirement(Table):
+    """Either ``{to, time}`` (0 to a speed in a time) or ``{rate}`` (at launch)."""
+
+    to: Speed | None = None
+    time: Annotated[float, Q("time", gt=0)] | None = None
+    rate: Annotated[float, Q("acceleration", gt=0)] | None = None
+
+
+class GradeRequirement(Table):
+    slope: Annotated[float, Q("slope", gt=0)]
+    speed: Speed
+
+
+class HillStartRequirement(Table):
+    slope: Annotated[float, Q("slope", gt=0)]
+    acceleration: Annotated[float, Q("acceleration", gt=0)] = 0.5
+
+
+class TurnRequirement(Table):
+    radius: Length
+    speed: Speed
+
+
+class TrapezoidCycle(Table):
+    """A synthetic cycle for small vehicles: from rest to ``speed`` at ``acceleration``, a
+    cruise (``cruise_distance`` or ``cruise_time``; neither: none), a stop at
+    ``deceleration``, ``idle`` at rest; ``repeat`` times, sampled every ``step``. [SI]
+
+    Written in a spec as ``cycle = { trapezoid = { speed = "6 km/h", ... } }``.
+    """
+
+    speed: Speed
+    acceleration: Annotated[float, Q("acceleration", gt=0)]
+    deceleration: Annotated[float, Q("acceleration", gt=0)] = Field(
+        description="braking to rest, a positive magnitude"
+    )
+    cruise_distance: Annotated[float, Q("length", ge=0)] | None = None
+    cruise_time: Annotated[float, Q("time", ge=0)] | None = None
+    idle: Annotated[float, Q("time", ge=0)] = 0.0
+    repeat: StrictInt = Field(default=1, ge=1, le=100_000)
+    step: Annotated[float, Q("time", gt=0)] = Field(default=1.0, description="sampling interval")
+
+    @model_validator(mode="after")
+    def _one_cruise(self) -> Self:
+        if self.cruise_distance is not None and self.cruise_time is not None:
+            raise ValueError("expected cruise_distance or cruise_time, not both")
+        return self
+
+
+def _cycle_name(value: object) -> object:
+    """A built-in name (lower-cased) or a .csv path as given; a ``{ trapezoid = {...} }``
+    table unwrapped to its parameters."""
+    if isinstance(value, str):
+        name = value.strip().lower()
+        if name in CYCLE_NAMES:
+            return name
+        if name.endswith(".csv"):
+            return value
+        close = difflib.get_close_matches(name, CYCLE_NAMES, n=1, cutoff=0.6)
+        hint = f'did you mean "{close[0]}"? ' if close else ""
+        raise ValueError(
+            f"unknown cycle; {hint}expected {_CYCLE_LIST}, a .csv file, or "
+            "{ trapezoid = { ... } }"
+        )
+    if isinstance(value, dict):
+        table = "{ trapezoid = { speed, acceleration, deceleration, ... } }"
+        if list(value) == ["trapezoid"]:
+            if not isinstance(value["trapezoid"], dict | TrapezoidCycle):
+                raise ValueError(f"expected {table}; trapezoid is not a table")
+            return value["trapezoid"]
+        other = next((str(k) for k in value if k != "trapezoid"), None)
+        if other is None:
+            raise ValueError(f"expected {table}; the table is empty")
+        close = difflib.get_close_matches(other, ["trapezoid"], n=1)
+        hint = '; did you mean "trapezoid"?' if close else ""
+        raise ValueError(f'expected {table}; unknown key "{other}"{hint}')
+    if isinstance(value, TrapezoidCycle):
+        return value
+    raise ValueError(
+        "expected a cycle name, a .csv file, or { trapezoid = { speed, acceleration, ... } }"
+    )
+
+
+class _AsTrapezoidTable:
+    """The JSON Schema of the trapezoid choice as a spec writes it: { trapezoid = {...} }."""
+
+    def __get_pydantic_json_schema__(
+        self, schema: core_schema.CoreSchema, handler: GetJsonSchemaHandler
+    ) -> dict[str, Any]:
+        return {
+            "type": "object",
+            "properties": {"trapezoid": handler(schema)},
+            "required": ["trapezoid"],
+            "additionalProperties": False,
+        }
+
+
+CycleChoice = Annotated[
+    Annotated[str, Tag("name")] | Annotated[TrapezoidCycle, Tag("trapezoid"), _AsTrapezoidTable()],
+    Discriminator(lambda value: "name" if isinstance(value, str) else "trapezoid"),
+    BeforeValidator(_cycle_name),
+]
+"""``requirements.cycle``: a built-in name, a .csv path, or the trapezoid's parameters
+(errors inside the table are keyed ``requirements.cycle.trapezoid.speed``)."""
+
+
+class Requirements(Table):
+    top_speed: Speed
+    acceleration: AccelerationRequirement | None = None
+    grade: GradeRequirement | None = None
+    hill_start: HillStartRequirement | None = None
+    range: Annotated[float, Q("length", gt=0)] | None = None
+    cycle: CycleChoice | None = Field(
+        default=None,
+        description=f"a built-in cycle ({_CYCLE_LIST}), a .csv file (relative to the spec), or "
+        "{ trapezoid = { speed, acceleration, deceleration, cruise_distance or cruise_time, "
+        "idle, repeat } }; default wltc3b for four-wheelers, wmtc for two- and three-wheelers",
+    )
+    turn: TurnRequirement | None = None
