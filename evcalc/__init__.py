@@ -7,7 +7,7 @@ The public API (:mod:`evcalc.api`, documented in docs/api.md)::
     design = evcalc.size("specs/city-car.toml")      # the whole design, with its findings
     us06 = evcalc.cycle("specs/city-car.toml", "us06")
     rows = evcalc.check_batch("specs/city-car.toml", {"battery.parallel": [28, 30, 32]})
-    rows = evcalc.sweeps("specs/city-car.toml", {"battery.parallel": "24:40:2"}, fix_sized=True)
+    rows = evcalc.sweep("specs/city-car.toml", {"battery.parallel": "24:40:2"}, fix_sized=True)
 
 The names are loaded when first used, so that ``import evcalc`` (and the command line, which
 imports it) stays quick.

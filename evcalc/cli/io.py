@@ -11,10 +11,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from evcalc.errors import EvcalcError, UsageError
+from evcalc.text import printable
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from evcalc.report.formats import Renderer, Report
     from evcalc.report.sheet import Printer
 
 
@@ -37,13 +39,6 @@ def echo_error(exc: EvcalcError) -> None:
     # what the user gave is quoted in the message: an escape sequence stays text
     text = "\n".join(printable(line) for line in str(exc).split("\n"))
     typer.echo(f"evcalc: error: {text}", err=True)
-
-
-def printable(text: str) -> str:
-    """Text with its control characters escaped (``\\x1b``), safe to show on a terminal."""
-    if text.isprintable():
-        return text
-    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
 
 
 def write_atomically(path: Path, text: str) -> None:
@@ -96,6 +91,16 @@ def emit_report(render: Callable[[Printer], None], output: Path | None, width: i
         show(page.text)
     else:
         emit(plain(page.text), output)
+
+
+def print_report(renderer: Renderer, report: Report, output: Path | None) -> None:
+    """A report in the format of ``renderer``, to stdout or atomically to ``output``."""
+    out = renderer.render(report)
+    if out.page is not None:
+        emit_report(out.page, output, out.width)
+    else:
+        assert out.text is not None, "a renderer makes text or a page"
+        emit(out.text, output)
 
 
 def plot_format(path: Path, option: str = "--plot") -> str:
