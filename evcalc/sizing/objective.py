@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING, NamedTuple
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
@@ -17,8 +17,16 @@ from evcalc.physics._array import Array
 from evcalc.sizing.demand import SUSTAINED, Demand
 from evcalc.spec import Spec
 
-if TYPE_CHECKING:
-    from evcalc.sizing.pack import Pack
+
+class Pack(Protocol):
+    """What an objective reads of a pack (:class:`evcalc.sizing.pack.Pack`). [kg, USD]"""
+
+    @property
+    def mass(self) -> float: ...
+
+    @property
+    def cost_usd(self) -> float | None: ...
+
 
 __all__ = ["OBJECTIVES", "Objective", "objective_of"]
 
