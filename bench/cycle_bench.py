@@ -44,14 +44,7 @@ def one() -> dict[str, float]:
     motors = motor_arrays([motor.motor])
     cells = cell_arrays([pack.cell])
     designs = design_batch(spec, design.demand.mass, [0], [motor.ratio], motor.motor_count)  # type: ignore[attr-defined,arg-type]
-    packs = pack_batch(
-        pack.cell,
-        0,
-        [pack.series],
-        [pack.parallel],
-        motor.motor,
-        spec.battery.usable_fraction,  # type: ignore[attr-defined]
-    )
+    packs = pack_batch([pack.storage], [0])
     runs = []
     for _ in range(15):
         start = time.perf_counter()
@@ -76,7 +69,7 @@ def _mixed(n: int) -> tuple[object, ...]:
     from evcalc.physics.cycle import steps
     from evcalc.sizing.cycle_batch import PackBatch
     from evcalc.sizing.cycle_check import design_batch
-    from evcalc.sizing.pack import soc_window, voltage_limit
+    from evcalc.storage import soc_window, voltage_limit
 
     spec, design = _city_car()
     catalogue = load_catalogue()

@@ -19,9 +19,9 @@ __version__ = "0.1.0"
 
 if TYPE_CHECKING:
     from evcalc.api import Rows, check, check_batch, cycle, load_spec, size, sweep
+    from evcalc.design import Design
     from evcalc.errors import EvcalcError, InputError, UsageError
     from evcalc.findings import Finding
-    from evcalc.pipeline import Design
     from evcalc.spec import Spec
 
 _NAMES = {
@@ -32,7 +32,7 @@ _NAMES = {
     "load_spec": "evcalc.api",
     "size": "evcalc.api",
     "sweep": "evcalc.api",
-    "Design": "evcalc.pipeline",
+    "Design": "evcalc.design",
     "Finding": "evcalc.findings",
     "Spec": "evcalc.spec",
     "EvcalcError": "evcalc.errors",

@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     from numpy.typing import NDArray
 
     from evcalc.checks import Outcome
-    from evcalc.pipeline import Design
+    from evcalc.design import Design
     from evcalc.spec import Spec
     from evcalc.sweeps.plan import Plan
 

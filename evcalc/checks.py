@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Literal, NamedTuple
 from evcalc.errors import EvcalcError, InputError
 
 if TYPE_CHECKING:
-    from evcalc.pipeline import Design
+    from evcalc.design import Design
 
 Status = Literal["pass", "fail", "error"]
 

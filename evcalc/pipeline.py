@@ -1,27 +1,32 @@
-"""The design pipeline: runs the sizing steps in order and returns one result object.
+"""The design pipeline: the sizing steps as one explicit sequence over frozen design records.
 
-No maths of its own: each step lives in ``evcalc.sizing``. Later steps read what earlier
-steps produced from the :class:`Design` they fill in. Each step adds its findings
-(:mod:`evcalc.findings`); its violations make the design infeasible, and a command reports
-the findings of the steps it shows.
+No maths of its own: each step lives in ``evcalc.sizing``. Each step takes the
+:class:`~evcalc.design.Design` so far and returns it with its results and findings
+(:mod:`evcalc.findings`); the violations make the design infeasible, and a command reports
+the findings of the steps it shows. The two iterations are loops here, in sight: the mass
+closure (the whole sequence again with the sized pack's mass, when the curb mass does not
+hold it) and the pack's re-sizing on the drive cycle (more strings while the cycle asks for
+them). The motor step judges a motor at one or many ratios in one pass
+(:func:`designs_at_ratios`, a sweep's batch route).
+
+    stability -> demand -> motor (and ratio) -> pack -> cycle  [-> rules]
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from evcalc.design import Design
 from evcalc.errors import InputError
-from evcalc.findings import Finding, messages, violations
+from evcalc.findings import Finding
 from evcalc.sizing.closure import next_pack_mass, settled
 from evcalc.sizing.demand import Demand, compute_demand, mass_breakdown
 from evcalc.sizing.stability import (
     Geometry,
-    Margin,
-    Stability,
     infeasibility,
     requirement_margins,
     stability_limits,
@@ -32,51 +37,14 @@ if TYPE_CHECKING:
     from evcalc.catalogue.loader import Catalogue
     from evcalc.cycles import Cycle
     from evcalc.sizing.cycle_check import CycleCheck
-    from evcalc.sizing.motor_fit import Performance
     from evcalc.sizing.motor_select import MotorChoice
     from evcalc.sizing.pack import Pack
-    from evcalc.sizing.rules import RuleReport
 
-
-@dataclass
-class Design:
-    """What the pipeline found for one spec; its violations (``reasons``, their sentences)
-    explain an infeasible design."""
-
-    spec: Spec
-    spec_file: str
-    demand: Demand
-    stability: Stability
-    margins: dict[str, Margin]
-    steps: tuple[str, ...]
-    findings_by_step: dict[str, list[Finding]] = field(default_factory=dict)
-    motor: MotorChoice | None = None
-    performance: Performance | None = None
-    pack: Pack | None = None
-    packs: list[Pack] = field(default_factory=list)
-    closure: list[float] = field(default_factory=list)
-    cycle: CycleCheck | None = None
-    drive_cycle: Cycle | None = None
-    rules: RuleReport | None = None
-    """The design rules judged on the steps that ran (``evcalc check``)."""
-
-    @property
-    def findings(self) -> list[Finding]:
-        """The findings of the steps that ran, in step order."""
-        return [f for step in self.steps for f in self.findings_by_step.get(step, [])]
-
-    @property
-    def reasons(self) -> list[str]:
-        """The sentences of the violations."""
-        return messages(self.findings)
-
-    @property
-    def feasible(self) -> bool:
-        return not violations(self.findings)
-
+__all__ = ["SIZE_STEPS", "Design", "catalogue_files", "designs_at_ratios", "run"]
 
 SIZE_STEPS = ("stability", "demand", "motor", "pack", "cycle")
 _CLOSURE_ITERATIONS = 30
+_RESIZE_STEPS = 30
 
 
 def catalogue_files(spec: Spec, spec_file: str, extra: Sequence[Path] = ()) -> list[Path]:
@@ -123,39 +91,17 @@ def run(
             other = spec_cycle(spec, spec_file, cycle)
     design = _sized(spec, spec_file, steps, extra_catalogues, drive_cycle)
     if other is not None and "cycle" in steps and design.cycle is not None:
-        _check_on(design, other)
+        design = _check_on(design, other)
     from evcalc.sizing.rules import evaluate_rules
     from evcalc.toml_lines import spec_key_lines
 
     lines = spec_key_lines(spec_file)
-    design.findings_by_step = {
-        step: [f.located(lines.get) for f in found]
+    located = {
+        step: tuple(f.located(lines.get) for f in found)
         for step, found in design.findings_by_step.items()
     }
-    design.rules = evaluate_rules(design, lines)
-    return design
-
-
-def _check_on(design: Design, cycle: Cycle) -> None:
-    """Check the sized design on another cycle; that verdict replaces the sizing cycle's."""
-    from evcalc.sizing.cycle_check import check_design
-
-    choice, pack = design.motor, design.pack
-    assert choice is not None and choice.motor is not None and choice.ratio is not None
-    design.drive_cycle = cycle
-    design.cycle = check_design(
-        design.spec,
-        cycle,
-        design.demand.mass,
-        choice.motor,
-        choice.motor_count,
-        choice.ratio,
-        None if pack is None else pack.cell,
-        None if pack is None else pack.series,
-        None if pack is None else pack.parallel,
-    )
-    design.cycle = _driven(design, design.cycle)
-    design.findings_by_step["cycle"] = design.cycle.findings
+    design = replace(design, findings_by_step=located)
+    return replace(design, rules=evaluate_rules(design, lines))
 
 
 def _sized(
@@ -166,7 +112,7 @@ def _sized(
     drive_cycle: Cycle | None,
 ) -> Design:
     """The steps, repeated for the mass closure when the pack is not in the curb mass."""
-    design = _run_once(spec, spec_file, steps, extra_catalogues, 0.0, drive_cycle)
+    design = _steps(spec, spec_file, steps, extra_catalogues, 0.0, drive_cycle)
     if "pack" not in steps or spec.battery.pack_in_curb_mass:
         return design
     inputs: list[float] = [0.0]
@@ -176,30 +122,50 @@ def _sized(
             break
         outputs.append(design.pack.mass)
         if settled(inputs[-1], outputs[-1]):
-            design.closure = inputs
-            return design
+            return replace(design, closure=tuple(inputs))
         step = next_pack_mass(inputs, outputs, design.pack.mass / design.pack.parallel)
         if isinstance(step, Finding):
-            design.closure = inputs
-            design.findings_by_step.setdefault("pack", []).append(step)
-            return design
+            return _with_pack_finding(replace(design, closure=tuple(inputs)), step)
         inputs.append(step)
-        design = _run_once(spec, spec_file, steps, extra_catalogues, step, drive_cycle)
-    design.closure = inputs
+        design = _steps(spec, spec_file, steps, extra_catalogues, step, drive_cycle)
+    design = replace(design, closure=tuple(inputs))
     if design.pack is not None:
         facts = {"iterations": _CLOSURE_ITERATIONS, "mass_out": design.pack.mass}
         unsettled = Finding("pack.mass-closure-unsettled", inputs[-1], facts=facts)
-        design.findings_by_step.setdefault("pack", []).append(unsettled)
+        design = _with_pack_finding(design, unsettled)
     return design
 
 
-def _run_once(
+def _with_pack_finding(design: Design, found: Finding) -> Design:
+    return design.with_step("pack", (*design.findings_by_step.get("pack", ()), found))
+
+
+def _steps(
     spec: Spec,
     spec_file: str,
     steps: tuple[str, ...],
     extra_catalogues: Sequence[Path],
     pack_mass: float,
     drive_cycle: Cycle | None,
+) -> Design:
+    """The sequence of steps once, for a vehicle carrying ``pack_mass`` beyond its curb mass."""
+    design = _stability_and_demand(spec, spec_file, steps, pack_mass, drive_cycle)
+    if "motor" not in steps:
+        return design
+    from evcalc.catalogue.loader import load_catalogue
+
+    catalogue = load_catalogue(catalogue_files(spec, spec_file, extra_catalogues))
+    design = _motor_step(design, catalogue)
+    if "pack" not in steps or design.powertrain is None:
+        return design
+    design = _pack_step(design, catalogue)
+    if "cycle" not in steps:
+        return design
+    return _cycle_step(design)
+
+
+def _stability_and_demand(
+    spec: Spec, spec_file: str, steps: tuple[str, ...], pack_mass: float, cycle: Cycle | None
 ) -> Design:
     mass = mass_breakdown(spec, pack_mass)
     stability = stability_limits(Geometry.from_spec(spec, mass.total))
@@ -209,91 +175,12 @@ def _run_once(
         traction_force=lambda slope: stability.traction_force(mass.total, slope),
     )
     margins = requirement_margins(stability, demand, spec)
-    design = Design(spec, spec_file, demand, stability, margins, steps, drive_cycle=drive_cycle)
-    design.findings_by_step["stability"] = infeasibility(margins, spec.environment.gravity)
-    design.findings_by_step["demand"] = _demand_findings(spec, demand)
-    if "motor" in steps:
-        from evcalc.catalogue.loader import load_catalogue
-
-        catalogue = load_catalogue(catalogue_files(spec, spec_file, extra_catalogues))
-        _motor_step(design, catalogue)
-        if "pack" in steps and design.motor is not None and design.motor.motor is not None:
-            _pack_step(design, catalogue)
-            if "cycle" in steps:
-                _cycle_step(design)
-    return design
+    design = Design(spec, spec_file, demand, stability, margins, steps, drive_cycle=cycle)
+    design = design.with_step("stability", infeasibility(margins, spec.environment.gravity))
+    return design.with_step("demand", _demand_findings(spec, demand))
 
 
-def _pack_step(design: Design, catalogue: Catalogue) -> None:
-    from evcalc.sizing.pack import choose_pack, fixed_pack_findings, no_pack
-
-    spec = design.spec
-    choice = design.motor
-    assert choice is not None and choice.motor is not None
-    if spec.battery.cell != "auto":
-        catalogue.cell(spec.battery.cell, file=design.spec_file, key="battery.cell")
-    best, packs = choose_pack(
-        spec, design.demand, catalogue.cells, choice.motor, choice.ratio, choice.cycle
-    )
-    design.pack, design.packs = best, packs
-    b = spec.battery
-    fixed = b.cell != "auto" or (b.series != "auto" and b.parallel != "auto")
-    if best is None and fixed and packs:
-        # a pack the spec fixes is reported with its figures and what it falls short of
-        design.pack = packs[0]
-        design.findings_by_step["pack"] = fixed_pack_findings(packs[0])
-    elif best is None:
-        design.findings_by_step["pack"] = [no_pack(packs)]
-    else:
-        design.findings_by_step["pack"] = list(best.findings)
-
-
-def _cycle_step(design: Design) -> None:
-    from evcalc.sizing.cycle_check import check_and_resize, check_design
-
-    choice, cycle = design.motor, design.drive_cycle
-    assert choice is not None and choice.motor is not None and choice.ratio is not None
-    assert cycle is not None
-    spec = design.spec
-    if design.pack is None:
-        # no pack: the motor and ratio are still driven over the cycle
-        design.cycle = check_design(
-            spec, cycle, design.demand.mass, choice.motor, choice.motor_count, choice.ratio
-        )
-    else:
-        design.pack, design.cycle = check_and_resize(
-            spec,
-            cycle,
-            design.demand,
-            choice.motor,
-            choice.motor_count,
-            choice.ratio,
-            design.pack,
-            choice.cycle,
-        )
-    design.cycle = _driven(design, design.cycle)
-    design.findings_by_step["cycle"] = design.cycle.findings
-
-
-def _driven(design: Design, check: CycleCheck) -> CycleCheck:
-    """The check with the speed really driven where the motor falls short."""
-    from evcalc.sizing.cycle_check import with_driven
-
-    choice = design.motor
-    assert choice is not None and choice.motor is not None and choice.ratio is not None
-    mass = design.demand.mass.total
-    return with_driven(
-        check,
-        design.spec,
-        design.demand.mass,
-        choice.motor,
-        choice.motor_count,
-        choice.ratio,
-        lambda slope: design.stability.traction_force(mass, slope),
-    )
-
-
-def _motor_step(design: Design, catalogue: Catalogue) -> None:
+def _motor_step(design: Design, catalogue: Catalogue) -> Design:
     from evcalc.sizing.motor_select import candidate_motors, choose_motor
 
     spec, mass = design.spec, design.demand.mass.total
@@ -302,40 +189,126 @@ def _motor_step(design: Design, catalogue: Catalogue) -> None:
     choice = choose_motor(
         spec, design.demand, motors, traction, design.drive_cycle, catalogue.cells
     )
-    _with_choices([design], [choice])
+    return _with_choices([design], [choice])[0]
 
 
-def _with_choices(designs: Sequence[Design], choices: Sequence[MotorChoice]) -> None:
+def _with_choices(designs: Sequence[Design], choices: Sequence[MotorChoice]) -> list[Design]:
     """The motor step's results for designs that share their vehicle (they differ in the
     motor's ratio at most): each design's choice, its demand on the motor and its performance,
     the performances of one motor at all the chosen ratios in one pass."""
     from evcalc.sizing.motor_fit import performances, shortfalls, with_motor
     from evcalc.sizing.motor_select import no_motor
 
-    chosen: list[int] = []
-    for k, (design, choice) in enumerate(zip(designs, choices, strict=True)):
-        design.motor = choice
-        if choice.motor is None or choice.ratio is None:
-            design.findings_by_step["motor"] = [no_motor(choice)]
-        else:
-            chosen.append(k)
+    out = [
+        d.with_step("motor", () if c.motor and c.ratio else (no_motor(c),), motor=c)
+        for d, c in zip(designs, choices, strict=True)
+    ]
+    chosen = [k for k, d in enumerate(out) if d.powertrain is not None]
     if not chosen:
-        return
-    first = designs[chosen[0]]
-    spec, demand, mass = first.spec, first.demand, first.demand.mass.total
-    motor = choices[chosen[0]].motor
-    count = choices[chosen[0]].motor_count
-    assert motor is not None
-    assert all(choices[k].motor is motor for k in chosen)  # one motor, one vehicle
-    ratios = [r for k in chosen if (r := choices[k].ratio) is not None]
+        return out
+    first = out[chosen[0]]
+    trains = [p for k in chosen if (p := out[k].powertrain) is not None]
+    motor, count = trains[0].motor, trains[0].count
+    assert all(p.motor is motor for p in trains)  # one motor, one vehicle
+    mass = first.demand.mass.total
     found = performances(
-        motor, count, ratios, spec, demand, lambda s: first.stability.traction_force(mass, s)
+        motor,
+        count,
+        [p.ratio for p in trains],
+        first.spec,
+        first.demand,
+        lambda s: first.stability.traction_force(mass, s),
     )
-    for k, ratio, perf in zip(chosen, ratios, found, strict=True):
-        design = designs[k]
-        design.demand = with_motor(design.spec, design.demand, motor, count, ratio)
-        design.performance = perf
-        design.findings_by_step["motor"] = shortfalls(perf)
+    for k, train, perf in zip(chosen, trains, found, strict=True):
+        d = out[k]
+        demand = with_motor(d.spec, d.demand, motor, count, train.ratio)
+        out[k] = d.with_step("motor", shortfalls(perf), demand=demand, performance=perf)
+    return out
+
+
+def _pack_step(design: Design, catalogue: Catalogue) -> Design:
+    from evcalc.sizing.pack import choose_pack, fixed_pack_findings, no_pack
+
+    spec, choice = design.spec, design.motor
+    assert choice is not None and choice.motor is not None
+    if spec.battery.cell != "auto":
+        catalogue.cell(spec.battery.cell, file=design.spec_file, key="battery.cell")
+    best, packs = choose_pack(
+        spec, design.demand, catalogue.cells, choice.motor, choice.ratio, choice.cycle
+    )
+    b = spec.battery
+    fixed = b.cell != "auto" or (b.series != "auto" and b.parallel != "auto")
+    if best is None and fixed and packs:
+        # a pack the spec fixes is reported with its figures and what it falls short of
+        found = fixed_pack_findings(packs[0])
+        return design.with_step("pack", found, pack=packs[0], packs=tuple(packs))
+    if best is None:
+        return design.with_step("pack", (no_pack(packs),), packs=tuple(packs))
+    return design.with_step("pack", best.findings, pack=best, packs=tuple(packs))
+
+
+def _cycle_step(design: Design) -> Design:
+    """The drive-cycle check; while the pack breaks one of its limits on the cycle or falls
+    short of the range, and the spec leaves the parallel count to evcalc, the pack step
+    sizes it with more strings and the cycle is driven again. A fixed pack is only judged."""
+    from evcalc.sizing.cycle_check import strings_short
+    from evcalc.sizing.pack import size_pack
+
+    assert design.drive_cycle is not None and design.motor is not None
+    pack, spec = design.pack, design.spec
+    check = _checked(design, design.drive_cycle, pack)
+    if pack is not None and spec.battery.parallel == "auto":
+        for _ in range(_RESIZE_STEPS):
+            grow = strings_short(check, pack.parallel)
+            if grow == 0:
+                break
+            bigger = size_pack(
+                spec,
+                design.demand,
+                pack.cell,
+                design.motor.motor,
+                pack.need,
+                design.motor.cycle,
+                parallel_at_least=pack.parallel + grow,
+            )
+            if not bigger.feasible:
+                break
+            pack = bigger
+            check = _checked(design, design.drive_cycle, pack)
+    check = _driven(design, check)
+    return design.with_step("cycle", check.findings, pack=pack, cycle=check)
+
+
+def _check_on(design: Design, cycle: Cycle) -> Design:
+    """Check the sized design on another cycle; that verdict replaces the sizing cycle's."""
+    check = _driven(design, _checked(design, cycle, design.pack))
+    return design.with_step("cycle", check.findings, cycle=check, drive_cycle=cycle)
+
+
+def _checked(design: Design, cycle: Cycle, pack: Pack | None) -> CycleCheck:
+    """The design driven over ``cycle`` with ``pack`` (without one: up to its terminals)."""
+    from evcalc.sizing.cycle_check import check_design
+
+    powertrain = design.powertrain
+    assert powertrain is not None
+    storage = None if pack is None else pack.storage
+    return check_design(design.spec, cycle, design.demand.mass, powertrain, storage)
+
+
+def _driven(design: Design, check: CycleCheck) -> CycleCheck:
+    """The check with the speed really driven where the motor falls short."""
+    from evcalc.sizing.cycle_check import with_driven
+
+    powertrain = design.powertrain
+    assert powertrain is not None
+    mass = design.demand.mass
+    return with_driven(
+        check,
+        design.spec,
+        mass,
+        powertrain,
+        lambda slope: design.stability.traction_force(mass.total, slope),
+    )
 
 
 def designs_at_ratios(
@@ -352,27 +325,23 @@ def designs_at_ratios(
     from evcalc.sizing.motor_select import candidate_motors, choose_at
 
     cycle = spec_cycle(spec, spec_file)
-    base = _run_once(spec, spec_file, ("stability", "demand"), extra_catalogues, 0.0, cycle)
+    steps = ("stability", "demand", "motor")
+    base = _stability_and_demand(spec, spec_file, steps, 0.0, cycle)
     catalogue = load_catalogue(catalogue_files(spec, spec_file, extra_catalogues))
     (motor,) = candidate_motors(spec, catalogue, spec_file).values()
-    mass = base.demand.mass.total
-    traction = base.stability.traction_force(mass, 0.0)
+    traction = base.stability.traction_force(base.demand.mass.total, 0.0)
     at = np.asarray(ratios, dtype=np.float64)
     choices = choose_at(spec, base.demand, motor, at, traction, cycle, catalogue.cells)
-    steps = ("stability", "demand", "motor")
-    designs = []
-    for ratio in at.tolist():
-        powertrain = spec.powertrain.model_copy(update={"gear_ratio": ratio})
-        designs.append(
-            replace(
-                base,
-                spec=spec.model_copy(update={"powertrain": powertrain}),
-                steps=steps,
-                findings_by_step=dict(base.findings_by_step),
-            )
+    designs = [
+        replace(
+            base,
+            spec=spec.model_copy(
+                update={"powertrain": spec.powertrain.model_copy(update={"gear_ratio": ratio})}
+            ),
         )
-    _with_choices(designs, choices)
-    return designs
+        for ratio in at.tolist()
+    ]
+    return _with_choices(designs, choices)
 
 
 def _demand_findings(spec: Spec, demand: Demand) -> list[Finding]:

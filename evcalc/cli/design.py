@@ -10,7 +10,7 @@ from evcalc.cli.options import CatalogueOpt, FormatOpt, JsonOpt, OutputOpt, Spec
 from evcalc.report.formats import Renderer, Report, choose_format
 
 if TYPE_CHECKING:
-    from evcalc.pipeline import Design
+    from evcalc.design import Design
     from evcalc.report.sheet import Printer
     from evcalc.sizing.stability import Stability
 

@@ -7,11 +7,12 @@ numbers. Non-finite numbers become ``null``.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 from evcalc import __version__
+from evcalc.design import Design
 from evcalc.findings import Finding
-from evcalc.pipeline import Design
 from evcalc.report.jsontext import to_json as to_json
 from evcalc.sizing.demand import Demand, Envelope, MassBreakdown, OperatingPoint
 from evcalc.sizing.plausibility import implausible
@@ -116,7 +117,7 @@ def margin_dict(m: Margin) -> dict[str, Any]:
     }
 
 
-def stability_dict(s: Stability, margins: dict[str, Margin] | None = None) -> dict[str, Any]:
+def stability_dict(s: Stability, margins: Mapping[str, Margin] | None = None) -> dict[str, Any]:
     """The ``stability`` keys (docs/json-output.md). Lateral limits are in g.
 
     The top-level limits are the mechanisms without road load; each entry of ``margins``

@@ -7,9 +7,10 @@ plain text when NO_COLOR is set or stdout is not a terminal (rich decides that i
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
+from evcalc.design import Design
 from evcalc.physics.roadload import DEFAULT_ROTATING_MASS_FACTOR
-from evcalc.pipeline import Design
 from evcalc.report.sheet import Printer, Sheet, esc, fmt
 from evcalc.sizing.demand import POINT_ORDER, Demand, OperatingPoint
 from evcalc.sizing.stability import Margin, Stability, turn_speed
@@ -190,7 +191,7 @@ def margin_text(margin: float) -> str:
     return f"[{colour}]{fmt(margin, digits=3)}[/]"
 
 
-def render_stability(stab: Stability, margins: dict[str, Margin], console: Printer) -> None:
+def render_stability(stab: Stability, margins: Mapping[str, Margin], console: Printer) -> None:
     g = stab.geometry.gravity
     t = _table("Stability and traction limits (margin = limit / need)")
     t.add_column("")

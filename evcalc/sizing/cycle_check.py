@@ -22,30 +22,25 @@ import numpy as np
 from numpy.typing import NDArray
 
 from evcalc.catalogue.arrays import CellArrays, MotorArrays, cell_arrays, motor_arrays
-from evcalc.catalogue.models import CellEntry, MotorEntry
+from evcalc.catalogue.models import MotorEntry
 from evcalc.findings import KIND_CODES, Finding, messages
 from evcalc.physics._array import Array
 from evcalc.physics.cycle import steps
 from evcalc.sizing.cycle_batch import BatchResult, DesignBatch, PackBatch, check_batch
-from evcalc.sizing.demand import Demand, MassBreakdown
-from evcalc.sizing.pack import (
-    CycleDemand,
-    Pack,
-    size_pack,
-    soc_window,
-    string_usable_energy,
-    voltage_limit,
-)
+from evcalc.sizing.demand import MassBreakdown
+from evcalc.sizing.pack import CycleDemand
 from evcalc.spec import Spec
 from evcalc.units import KMH, RPM, WATT_HOUR
 
 if TYPE_CHECKING:
     from evcalc.cycles import Cycle
+    from evcalc.design import Powertrain
+    from evcalc.storage import CellPack
 
 __all__ = [
     "CycleCheck",
     "Violation",
-    "check_and_resize",
+    "strings_short",
     "check_design",
     "cycle_demands",
     "dc_traces",
@@ -191,25 +186,16 @@ def design_batch(
     )
 
 
-def pack_batch(
-    cell: CellEntry,
-    row: int,
-    series: Sequence[int] | Array,
-    parallel: Sequence[int] | Array,
-    motor: MotorEntry | None,
-    usable_fraction: float,
-) -> PackBatch:
-    """The engine's per-design pack inputs for one cell in several M x N arrangements."""
-    m = np.asarray(series, dtype=np.float64)
-    window = None if motor is None else motor.voltage_range
-    windows = [soc_window(cell, int(s), window, usable_fraction) for s in m]
+def pack_batch(packs: Sequence[CellPack], rows: Sequence[int] | Array) -> PackBatch:
+    """The engine's per-design pack inputs: each design's cell pack, its cell at ``rows`` of
+    the :class:`CellArrays`, starting full."""
     return PackBatch(
-        cell=np.full(len(m), row, dtype=np.intp),
-        series=m,
-        parallel=np.asarray(parallel, dtype=np.float64),
-        voltage_limit=np.array([voltage_limit(cell, int(s), window) for s in m]),
-        soc_start=np.ones(len(m)),
-        soc_low=np.array([w[1] for w in windows]),
+        cell=np.asarray(rows, dtype=np.intp),
+        series=np.array([p.series for p in packs], dtype=np.float64),
+        parallel=np.array([p.parallel for p in packs], dtype=np.float64),
+        voltage_limit=np.array([p.voltage_limit for p in packs]),
+        soc_start=np.ones(len(packs)),
+        soc_low=np.array([p.soc_low for p in packs]),
     )
 
 
@@ -261,26 +247,22 @@ def check_design(
     spec: Spec,
     cycle: Cycle,
     mass: MassBreakdown,
-    motor: MotorEntry,
-    count: int,
-    ratio: float,
-    cell: CellEntry | None = None,
-    series: int | None = None,
-    parallel: int | None = None,
+    powertrain: Powertrain,
+    storage: CellPack | None = None,
 ) -> CycleCheck:
-    """Drive one design over the cycle and judge it."""
+    """Drive one design over the cycle and judge it (without a storage: up to the terminals
+    of the pack it would have)."""
+    motor = powertrain.motor
     motors: MotorArrays = motor_arrays([motor])
-    designs = design_batch(spec, mass, [0], [ratio], count)
+    designs = design_batch(spec, mass, [0], [powertrain.ratio], powertrain.count)
     packs: PackBatch | None = None
     cells: CellArrays | None = None
     usable = soc_low = None
-    if cell is not None and series is not None and parallel is not None:
-        cells = cell_arrays([cell])
-        fraction = spec.battery.usable_fraction
-        packs = pack_batch(cell, 0, [series], [parallel], motor, fraction)
+    if storage is not None:
+        cells = cell_arrays([storage.cell])
+        packs = pack_batch([storage], [0])
         soc_low = float(packs.soc_low[0])
-        window = motor.voltage_range
-        usable = string_usable_energy(cell, series, window, fraction) * parallel
+        usable = storage.usable_energy
     st = steps(cycle.time, cycle.speed, cycle.grade)
     result = check_batch(st, designs, motors, packs, cells, traces=True)
     v_limit = math.nan if packs is None else float(packs.voltage_limit[0])
@@ -351,51 +333,17 @@ def _violations(
 
 
 _PACK_KINDS = ("soc", "cell_current", "terminal_voltage")
-_RESIZE_STEPS = 30
 
 
-def check_and_resize(
-    spec: Spec,
-    cycle: Cycle,
-    demand: Demand,
-    motor: MotorEntry,
-    count: int,
-    ratio: float,
-    pack: Pack,
-    need: CycleDemand | None,
-) -> tuple[Pack, CycleCheck]:
-    """Check the design on the cycle; while the pack breaks a limit there (state of charge,
-    cell current, terminal voltage) or falls short of the range, and the spec leaves the
-    parallel count to evcalc, add strings and check again. A fixed pack is only judged."""
-    check = check_design(
-        spec, cycle, demand.mass, motor, count, ratio, pack.cell, pack.series, pack.parallel
-    )
-    if spec.battery.parallel != "auto":
-        return pack, check
-    for _ in range(_RESIZE_STEPS):
-        short = [v for v in check.violations if v.kind in _PACK_KINDS]
-        grow = 1 if short else 0
-        if check.range is not None and check.range_needed is not None:
-            if check.range < check.range_needed * (1 - 1e-9):
-                grow = max(grow, math.ceil(pack.parallel * (check.range_needed / check.range - 1)))
-        if grow == 0:
-            break
-        bigger = size_pack(
-            spec,
-            demand,
-            pack.cell,
-            motor,
-            pack.need,
-            need,
-            parallel_at_least=pack.parallel + grow,
-        )
-        if not bigger.feasible:
-            break
-        pack = bigger
-        check = check_design(
-            spec, cycle, demand.mass, motor, count, ratio, pack.cell, pack.series, pack.parallel
-        )
-    return pack, check
+def strings_short(check: CycleCheck, parallel: int) -> int:
+    """How many more strings a pack of ``parallel`` needs by the cycle check: one while it
+    breaks a limit of the pack on the cycle (state of charge, cell current, terminal
+    voltage), and what the range asks beyond the requirement. [-]"""
+    grow = 1 if any(v.kind in _PACK_KINDS for v in check.violations) else 0
+    if check.range is not None and check.range_needed is not None:
+        if check.range < check.range_needed * (1 - 1e-9):
+            grow = max(grow, math.ceil(parallel * (check.range_needed / check.range - 1)))
+    return grow
 
 
 class Driven(NamedTuple):
@@ -412,9 +360,7 @@ def driven_speed(
     spec: Spec,
     cycle: Cycle,
     mass: MassBreakdown,
-    motor: MotorEntry,
-    count: int,
-    ratio: float,
+    powertrain: Powertrain,
     traction: Callable[[float], float],
 ) -> Driven:
     """Drive the cycle forward with the motor's peak envelope and the tyres' traction: where
@@ -428,6 +374,7 @@ def driven_speed(
     from evcalc.physics import drivetrain
     from evcalc.sizing.demand import resistance
 
+    motor, count, ratio = powertrain.motor, powertrain.count, powertrain.ratio
     r = spec.vehicle.wheel_radius
     eta = spec.powertrain.drivetrain_efficiency
     rotors = count * (motor.rotor_inertia or 0.0) * ratio**2 / r**2
@@ -492,16 +439,14 @@ def with_driven(
     check: CycleCheck,
     spec: Spec,
     mass: MassBreakdown,
-    motor: MotorEntry,
-    count: int,
-    ratio: float,
+    powertrain: Powertrain,
     traction: Callable[[float], float],
 ) -> CycleCheck:
     """When the motor falls short of the cycle somewhere, the speed it really drives and where
     it falls behind (violations of kind "trace"); the check unchanged otherwise."""
     if not any(v.kind in ("motor_torque", "motor_speed") for v in check.violations):
         return check
-    driven = driven_speed(spec, check.cycle, mass, motor, count, ratio, traction)
+    driven = driven_speed(spec, check.cycle, mass, powertrain, traction)
     violations = sorted(
         check.violations + trace_violations(driven), key=lambda v: (v.start, v.kind)
     )

@@ -22,21 +22,20 @@ peak that the design does not ask for.
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Iterable
 from typing import NamedTuple
 
 import numpy as np
 
-from evcalc.catalogue.models import CellEntry, MotorEntry, OcvKey, ocv_curve_of
+from evcalc.catalogue.models import CellEntry, MotorEntry
 from evcalc.findings import Finding, messages, violations
 from evcalc.physics import battery as bp
 from evcalc.physics import drivetrain
-from evcalc.physics._array import Array
 from evcalc.sizing.demand import SUSTAINED, Demand, resistance
 from evcalc.sizing.objective import objective_of
 from evcalc.spec import Spec
+from evcalc.storage import CellPack, soc_window, string_usable_energy, voltage_limit
 from evcalc.units import KMH, WATT_HOUR
 
 _PEAK_EVENT = 10.0  # s: how long a peak (acceleration, hill start) lasts, for pulse ratings
@@ -98,6 +97,8 @@ class Pack(NamedTuple):
     need: EnergyNeed
     findings: tuple[Finding, ...]
     """What the pack step concludes: violations (the pack falls short) and warnings."""
+    storage: CellPack
+    """The pack as a storage (:class:`evcalc.storage.Storage`): the cycle check's."""
     voltage_limit: float = 0.0
     """Lowest terminal voltage allowed: the cells' cut-off or the controller's minimum. [V]"""
     current_set_by: str = "cell limit"
@@ -205,56 +206,6 @@ def energy_need(
         f"road load at {speed / KMH:.4g} km/h over the range, through the drivetrain and the "
         f"motor at that point ({efficiency:.3g})",
     )
-
-
-def voltage_limit(cell: CellEntry, series: int, window: tuple[float, float] | None) -> float:
-    """The lowest terminal voltage the pack may reach: the cells' cut-off, or the
-    controller's minimum when higher. [V]"""
-    cutoff = series * cell.voltage_min
-    return cutoff if window is None else max(cutoff, window[0])
-
-
-def string_usable_energy(
-    cell: CellEntry, series: int, window: tuple[float, float] | None, usable_fraction: float
-) -> float:
-    """The usable energy of one string of ``series`` cells: from full down to the voltage
-    limit on the open-circuit curve, times ``usable_fraction``; a pack holds it times its
-    parallel count (the one place it is computed, for the pack step, the cycle check and a
-    sweep's batch). [J]"""
-    cutoff = voltage_limit(cell, series, window) / series
-    return series * usable_fraction * cell.usable_energy(cutoff)
-
-
-def soc_window(
-    cell: CellEntry, series: int, window: tuple[float, float] | None, usable_fraction: float
-) -> tuple[float, float]:
-    """The state of charge at the voltage limit (the floor, on the open-circuit curve) and
-    where the usable energy runs out (``usable_fraction`` of the energy above the floor). [-]"""
-    per_cell = voltage_limit(cell, series, window) / series
-    return _soc_window(cell.ocv_key(), per_cell, usable_fraction)
-
-
-@functools.lru_cache(maxsize=4096)
-def _soc_window(key: OcvKey, per_cell: float, usable_fraction: float) -> tuple[float, float]:
-    """:func:`soc_window` once per curve, cut-off and usable fraction (a size run asks for
-    the same ones for many cells)."""
-    soc_grid, volts = ocv_curve_of(*key)
-    floor = float(np.interp(per_cell, volts, soc_grid))
-    return floor, soc_for_energy_fraction(usable_fraction, floor, soc_grid, volts)
-
-
-def soc_for_energy_fraction(
-    fraction: float, floor: float, soc_grid: Array, voltage_grid: Array
-) -> float:
-    """The state of charge at which ``fraction`` of the energy between ``floor`` and full has
-    been drawn from a full cell (the end of the usable range). [-]"""
-    soc = np.linspace(floor, 1.0, 2001)
-    volts = np.interp(soc, soc_grid, voltage_grid)
-    segment = 0.5 * (volts[1:] + volts[:-1]) * np.diff(soc)
-    above = np.concatenate([np.cumsum(segment[::-1])[::-1], [0.0]])  # energy above each SOC
-    if above[0] <= 0:
-        return floor
-    return float(np.interp(fraction * above[0], above[::-1], soc[::-1]))
 
 
 def series_range(cell: CellEntry, window: tuple[float, float]) -> tuple[int, int]:
@@ -437,7 +388,8 @@ def size_pack(
         if parallel_at_least > parallel:
             parallel, limited_by = parallel_at_least, "the drive-cycle check"
 
-    r_pack = float(bp.pack_resistance(r_cell, series, parallel))
+    storage = CellPack(cell, series, parallel, window, b.usable_fraction, b.pack_mass_factor)
+    r_pack = storage.resistance
     peak = max((c[0] for c in checks), default=0.0)
     peak_current = float(bp.pack_current(peak, v_low, r_pack)) if peak > 0 else 0.0
     sag = float(bp.terminal_voltage(v_low, r_pack, peak_current)) if peak > 0 else v_low
@@ -446,9 +398,9 @@ def size_pack(
     peak_kind = next((c[2] for c in checks if c[0] == peak), "continuous")
     peak_limit = next((c[1] for c in checks if c[0] == peak), cell.max_discharge_current)
     capacity = float(bp.pack_capacity(cell.capacity, parallel))
-    energy = float(bp.pack_energy(cell.voltage_nominal, cell.capacity, series, parallel))
+    energy = storage.energy
     cost = None if cell.price_usd is None else cell.price_usd * series * parallel
-    mass = float(bp.pack_mass(cell.mass, series, parallel, b.pack_mass_factor))
+    mass = storage.mass
     if b.pack_in_curb_mass:
         findings += curb_mass_findings(mass, spec.vehicle.curb_mass)
     return Pack(
@@ -465,7 +417,7 @@ def size_pack(
         voltage_min=float(bp.pack_voltage(cell.voltage_min, series)),
         capacity=capacity,
         energy=energy,
-        usable_energy=usable_per_string * parallel,
+        usable_energy=storage.usable_energy,
         mass=mass,
         cost_usd=cost,
         resistance=r_pack,
@@ -483,6 +435,7 @@ def size_pack(
         window=window,
         need=need,
         findings=tuple(findings),
+        storage=storage,
         voltage_limit=limit_v,
         current_set_by=current_by,
         soc_floor=floor,

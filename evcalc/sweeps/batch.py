@@ -38,8 +38,8 @@ from evcalc.units import WATT_HOUR
 if TYPE_CHECKING:
     from evcalc.catalogue.arrays import CellArrays, MotorArrays
     from evcalc.catalogue.models import CellEntry, MotorEntry
+    from evcalc.design import Design
     from evcalc.physics.cycle import Steps
-    from evcalc.pipeline import Design
     from evcalc.sizing.pack import Pack
 
 
@@ -334,7 +334,7 @@ def _usable(group: _Group, series: int) -> tuple[float, float, float]:
     found = group.windows.get(series)
     if found is not None:
         return found
-    from evcalc.sizing.pack import soc_window, string_usable_energy, voltage_limit
+    from evcalc.storage import soc_window, string_usable_energy, voltage_limit
 
     cell, b = group.cell, group.spec.battery
     window = group.motor.voltage_range
@@ -461,28 +461,20 @@ def _pack_columns(
 def _cycle_violations(group: _Group, pair: Design, series: int, parallel: int) -> list[Finding]:
     """The cycle step's violations for one design of the batch, as ``size`` finds them."""
     from evcalc.sizing.cycle_check import check_design, with_driven
+    from evcalc.storage import CellPack
 
-    choice, cycle = pair.motor, pair.drive_cycle
-    assert choice is not None and choice.ratio is not None and cycle is not None
+    powertrain, cycle = pair.powertrain, pair.drive_cycle
+    assert powertrain is not None and cycle is not None
+    b = pair.spec.battery
+    window = group.motor.voltage_range
+    storage = CellPack(group.cell, series, parallel, window, b.usable_fraction, b.pack_mass_factor)
     mass = pair.demand.mass
-    check = check_design(
-        pair.spec,
-        cycle,
-        mass,
-        group.motor,
-        choice.motor_count,
-        choice.ratio,
-        group.cell,
-        series,
-        parallel,
-    )
+    check = check_design(pair.spec, cycle, mass, powertrain, storage)
     check = with_driven(
         check,
         pair.spec,
         mass,
-        group.motor,
-        choice.motor_count,
-        choice.ratio,
+        powertrain,
         lambda slope: pair.stability.traction_force(mass.total, slope),
     )
     return [v.finding for v in check.violations]

@@ -14,7 +14,7 @@ from evcalc.units import WATT_HOUR
 
 if TYPE_CHECKING:
     from evcalc.catalogue.models import MotorEntry
-    from evcalc.pipeline import Design
+    from evcalc.design import Design
 
 FIGURES: tuple[tuple[str, str], ...] = (
     ("feasible", "bool"),

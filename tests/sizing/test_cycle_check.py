@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -9,6 +10,7 @@ import pytest
 
 from evcalc.catalogue.loader import load_catalogue
 from evcalc.cycles import builtin_cycle
+from evcalc.design import Powertrain
 from evcalc.pipeline import SIZE_STEPS, run
 from evcalc.sizing.cycle_check import _runs, check_design, spec_cycle
 from evcalc.spec import load_spec
@@ -43,20 +45,10 @@ def test_a_slow_vehicle_drives_the_cycle_capped_at_its_top_speed() -> None:
 
 def test_city_car_on_nedc_has_no_violation_and_its_range_follows_from_the_energy() -> None:
     spec, design = sized("city-car.toml")
-    m, p = design.motor, design.pack
+    p = design.pack
     cycle = spec_cycle(spec, str(SPECS / "city-car.toml"), "nedc")
     assert cycle.capped_at is None  # NEDC tops out at 120 km/h, the car's top speed
-    check = check_design(
-        spec,
-        cycle,
-        design.demand.mass,
-        m.motor,
-        m.motor_count,
-        m.ratio,
-        p.cell,
-        p.series,
-        p.parallel,
-    )
+    check = check_design(spec, cycle, design.demand.mass, design.powertrain, p.storage)
     assert check.violations == []
     assert check.usable_energy is not None and check.range is not None
     assert check.range == pytest.approx(check.usable_energy / check.battery_per_m, rel=1e-12)
@@ -73,7 +65,7 @@ def test_an_underpowered_motor_falls_short_where_the_cycle_climbs_hardest() -> N
     cycle = builtin_cycle("us06")
     top = spec.requirements.top_speed / spec.vehicle.wheel_radius
     ratio = small.max_speed / top
-    check = check_design(spec, cycle, design.demand.mass, small, 1, ratio)
+    check = check_design(spec, cycle, design.demand.mass, Powertrain(small, 1, ratio))
     torque = [v for v in check.violations if v.kind == "motor_torque"]
     assert torque, "a 20 kW-class motor cannot drive a 2 t car over US06"
     for v in torque:
@@ -87,11 +79,10 @@ def test_an_underpowered_motor_falls_short_where_the_cycle_climbs_hardest() -> N
 
 def test_a_pack_too_small_runs_empty_and_misses_the_range() -> None:
     spec, design = sized("city-car.toml")
-    m, p = design.motor, design.pack
+    p = design.pack
     cycle = builtin_cycle("wltc3b")
-    check = check_design(
-        spec, cycle, design.demand.mass, m.motor, m.motor_count, m.ratio, p.cell, p.series, 2
-    )
+    two = replace(p.storage, parallel=2)
+    check = check_design(spec, cycle, design.demand.mass, design.powertrain, two)
     kinds = {v.kind for v in check.violations}
     assert "soc" in kinds or "cell_current" in kinds or "terminal_voltage" in kinds
     assert check.range is not None and check.range < spec.requirements.range
@@ -100,20 +91,10 @@ def test_a_pack_too_small_runs_empty_and_misses_the_range() -> None:
 
 def test_capped_speed_is_not_a_violation_by_itself() -> None:
     spec, design = sized("delivery-trike.toml")
-    m, p = design.motor, design.pack
+    p = design.pack
     cycle = spec_cycle(spec, str(SPECS / "delivery-trike.toml"), "wltc3b")
     assert cycle.capped_at == pytest.approx(45 * KMH)
-    check = check_design(
-        spec,
-        cycle,
-        design.demand.mass,
-        m.motor,
-        m.motor_count,
-        m.ratio,
-        p.cell,
-        p.series,
-        p.parallel,
-    )
+    check = check_design(spec, cycle, design.demand.mass, design.powertrain, p.storage)
     assert not [v for v in check.violations if v.kind == "motor_speed"]
 
 
@@ -121,15 +102,12 @@ def test_a_design_that_follows_the_cycle_drives_it_exactly() -> None:
     from evcalc.sizing.cycle_check import driven_speed
 
     spec, design = sized("city-car.toml")
-    m = design.motor
     mass = design.demand.mass.total
     driven = driven_speed(
         spec,
         builtin_cycle("nedc"),
         design.demand.mass,
-        m.motor,
-        m.motor_count,
-        m.ratio,
+        design.powertrain,
         lambda slope: design.stability.traction_force(mass, slope),
     )
     assert float(np.max(driven.shortfall)) < 1e-9
@@ -143,13 +121,12 @@ def test_an_underpowered_design_falls_behind_and_says_where() -> None:
     cycle = builtin_cycle("us06")
     ratio = small.max_speed / (spec.requirements.top_speed / spec.vehicle.wheel_radius)
     mass = design.demand.mass.total
+    train = Powertrain(small, 1, ratio)
     check = with_driven(
-        check_design(spec, cycle, design.demand.mass, small, 1, ratio),
+        check_design(spec, cycle, design.demand.mass, train),
         spec,
         design.demand.mass,
-        small,
-        1,
-        ratio,
+        train,
         lambda slope: design.stability.traction_force(mass, slope),
     )
     assert check.driven is not None

@@ -25,10 +25,11 @@ from evcalc.findings import Finding, violations
 from evcalc.rule_set import RULES, RuleDef
 from evcalc.sizing.rules import pack_cycle as pc
 from evcalc.sizing.rules import stability_motor as sm
-from evcalc.sizing.rules.judged import Blocked, Context, DesignResults, Evaluator, Sense, Skip
+from evcalc.sizing.rules.judged import Blocked, Context, Evaluator, Sense, Skip
 from evcalc.toml_lines import KeyLines
 
 if TYPE_CHECKING:
+    from evcalc.design import Design
     from evcalc.spec import Spec
 
 __all__ = ["RuleReport", "RuleResult", "SkippedRule", "evaluate_rules"]
@@ -135,7 +136,7 @@ def _needed(r: RuleDef, steps: tuple[str, ...]) -> bool:
     return _NEEDS[r.step] in steps
 
 
-def evaluate_rules(design: DesignResults, lines: KeyLines | None = None) -> RuleReport:
+def evaluate_rules(design: Design, lines: KeyLines | None = None) -> RuleReport:
     """Judge every rule that the steps the design ran can give figures for.
 
     ``lines`` are the spec's key lines (:func:`evcalc.toml_lines.spec_key_lines`); without
@@ -215,7 +216,7 @@ def evaluate_rules(design: DesignResults, lines: KeyLines | None = None) -> Rule
     return RuleReport(results, skipped)
 
 
-def _verdicts(design: DesignResults, results: list[RuleResult]) -> RuleResult:
+def _verdicts(design: Design, results: list[RuleResult]) -> RuleResult:
     """``design.verdicts``: the steps' verdicts that no failing rule accounts for."""
     owned = {id(f) for r in results if not r.passed for f in r.owns}
     found = [f for f in violations(design.findings) if id(f) not in owned]

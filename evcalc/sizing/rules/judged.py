@@ -4,43 +4,14 @@ what the evaluators share: the design they read and the number formats of their 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Literal, NamedTuple, Protocol
+from typing import TYPE_CHECKING, Literal, NamedTuple
 
 from evcalc.findings import Finding, violations
 
 if TYPE_CHECKING:
-    from evcalc.cycles import Cycle
-    from evcalc.sizing.cycle_check import CycleCheck
-    from evcalc.sizing.demand import Demand
-    from evcalc.sizing.motor_fit import Performance
-    from evcalc.sizing.motor_select import MotorChoice
-    from evcalc.sizing.pack import Pack
-    from evcalc.sizing.stability import Margin, Stability
-    from evcalc.spec import Spec
+    from evcalc.design import Design
 
 Sense = Literal["at most", "at least"]
-
-
-class DesignResults(Protocol):
-    """What the rules read of a design (the pipeline's ``Design``)."""
-
-    spec: Spec
-    demand: Demand
-    stability: Stability
-    margins: dict[str, Margin]
-    steps: tuple[str, ...]
-    findings_by_step: dict[str, list[Finding]]
-    motor: MotorChoice | None
-    performance: Performance | None
-    pack: Pack | None
-    cycle: CycleCheck | None
-    drive_cycle: Cycle | None
-
-    @property
-    def findings(self) -> list[Finding]: ...
-
-    @property
-    def reasons(self) -> list[str]: ...
 
 
 class Judged(NamedTuple):
@@ -91,7 +62,7 @@ ORDER = ("demand", "motor", "pack", "cycle")
 class Context:
     """The design and what several rules share (the cycle's traces and step durations)."""
 
-    def __init__(self, design: DesignResults) -> None:
+    def __init__(self, design: Design) -> None:
         self.d = design
         self.spec = design.spec
 

@@ -1,0 +1,90 @@
+"""The design records that pass through the steps: frozen, updated with :func:`replace`.
+
+A :class:`Powertrain` is the motor (a catalogue entry), how many share the driven axles and
+the gear ratio; the storage is any :class:`evcalc.storage.Storage` (a cell pack today). A
+:class:`Design` is what the pipeline found for one spec, step by step: each step returns the
+design with its results and findings (:meth:`Design.with_step`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
+
+from evcalc.findings import Finding, messages, violations
+
+if TYPE_CHECKING:
+    from evcalc.catalogue.models import MotorEntry
+    from evcalc.cycles import Cycle
+    from evcalc.sizing.cycle_check import CycleCheck
+    from evcalc.sizing.demand import Demand
+    from evcalc.sizing.motor_fit import Performance
+    from evcalc.sizing.motor_select import MotorChoice
+    from evcalc.sizing.pack import Pack
+    from evcalc.sizing.rules import RuleReport
+    from evcalc.sizing.stability import Margin, Stability
+    from evcalc.spec import Spec
+
+__all__ = ["Design", "Powertrain"]
+
+
+@dataclass(frozen=True)
+class Powertrain:
+    """``count`` identical motors through one gear ratio (motor speed / wheel speed)."""
+
+    motor: MotorEntry
+    count: int
+    ratio: float
+
+
+@dataclass(frozen=True)
+class Design:
+    """What the pipeline found for one spec; its violations (``reasons``, their sentences)
+    explain an infeasible design."""
+
+    spec: Spec
+    spec_file: str
+    demand: Demand
+    stability: Stability
+    margins: Mapping[str, Margin]
+    steps: tuple[str, ...]
+    findings_by_step: Mapping[str, tuple[Finding, ...]] = field(default_factory=dict)
+    motor: MotorChoice | None = None
+    performance: Performance | None = None
+    pack: Pack | None = None
+    packs: tuple[Pack, ...] = ()
+    closure: tuple[float, ...] = ()
+    """The pack masses the mass closure tried (pack not in the curb mass). [kg]"""
+    cycle: CycleCheck | None = None
+    drive_cycle: Cycle | None = None
+    rules: RuleReport | None = None
+    """The design rules judged on the steps that ran (``evcalc check``)."""
+
+    def with_step(self, step: str, found: Iterable[Finding], **results: Any) -> Design:
+        """The design with ``step``'s findings (replacing any it had) and results."""
+        return replace(
+            self, findings_by_step={**self.findings_by_step, step: tuple(found)}, **results
+        )
+
+    @property
+    def powertrain(self) -> Powertrain | None:
+        """The chosen motor, its count and ratio (None before or without a motor)."""
+        m = self.motor
+        if m is None or m.motor is None or m.ratio is None:
+            return None
+        return Powertrain(m.motor, m.motor_count, m.ratio)
+
+    @property
+    def findings(self) -> list[Finding]:
+        """The findings of the steps that ran, in step order."""
+        return [f for step in self.steps for f in self.findings_by_step.get(step, ())]
+
+    @property
+    def reasons(self) -> list[str]:
+        """The sentences of the violations."""
+        return messages(self.findings)
+
+    @property
+    def feasible(self) -> bool:
+        return not violations(self.findings)
