@@ -68,7 +68,8 @@ class Storage(Protocol):
         ...
 
     def current(self, power: ArrayLike, soc: ArrayLike) -> Array:
-        """The current that delivers a terminal power at a state of charge. [A]"""
+        """The current that delivers a terminal power at a state of charge (NaN where none
+        does). [A]"""
         ...
 
 
@@ -142,7 +143,8 @@ class CellPack:
         return self.series * np.interp(np.asarray(soc, dtype=np.float64), grid, volts)
 
     def current(self, power: ArrayLike, soc: ArrayLike) -> Array:
-        """From P = V_oc I - R I^2 (:func:`evcalc.physics.battery.pack_current`). [A]"""
+        """From P = V_oc I - R I^2 (:func:`evcalc.physics.battery.pack_current`); NaN beyond
+        the most the pack gives, V_oc^2 / 4R. [A]"""
         return bp.pack_current(power, self.open_circuit_voltage(soc), self.resistance)
 
 
