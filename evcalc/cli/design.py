@@ -19,7 +19,8 @@ def _design_report(design: "Design", parts: tuple[str, ...]) -> Report:
     """The ``parts`` of a design, as the text report and the JSON show them."""
 
     def data() -> str:
-        from evcalc.report.data import design_dict, to_json
+        from evcalc.report.data import design_dict
+        from evcalc.report.jsontext import to_json
 
         return to_json(design_dict(design, parts))
 
@@ -35,7 +36,8 @@ def _stability_report(stab: "Stability") -> Report:
     """The limits of a geometry given as options (no spec, so no margins)."""
 
     def data() -> str:
-        from evcalc.report.data import stability_only_dict, to_json
+        from evcalc.report.data import stability_only_dict
+        from evcalc.report.jsontext import to_json
 
         return to_json(stability_only_dict(stab))
 

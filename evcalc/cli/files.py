@@ -57,7 +57,7 @@ def schema(
     Example: evcalc schema -o evcalc-spec.schema.json
     """
     from evcalc.cli.io import emit, reported_errors
-    from evcalc.report.data import to_json
+    from evcalc.report.jsontext import to_json
     from evcalc.spec import spec_json_schema
 
     with reported_errors():

@@ -97,7 +97,7 @@ def summary_text(
 def summary_json(outcome: Outcome, output: Path, front: Front | None) -> str:
     """The summary and the front (``front`` None: no objectives, null) as deterministic JSON
     text, but for the seconds the sweep took."""
-    import json
+    from evcalc.report.jsontext import to_json
 
     data = {
         "designs": outcome.written,
@@ -107,7 +107,7 @@ def summary_json(outcome: Outcome, output: Path, front: Front | None) -> str:
         "output": str(output),
         "front": None if front is None else front_json(front),
     }
-    return json.dumps(data, indent=2, allow_nan=False) + "\n"
+    return to_json(data)
 
 
 def plot_front(front: Front, axes: Sequence[Objective], title: str) -> Figure:
