@@ -20,8 +20,6 @@ from evcalc.sizing.rules import RuleReport, RuleResult
 if TYPE_CHECKING:  # evcalc.checks is not needed by the size report
     from evcalc.checks import Outcome
 
-FORMATS = ("text", "json", "junit", "github", "markdown")
-
 
 def _num(value: float | None) -> float | None:
     return None if value is None or not math.isfinite(value) else float(value)
