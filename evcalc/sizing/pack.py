@@ -23,7 +23,7 @@ peak that the design does not ask for.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -32,6 +32,7 @@ from evcalc.catalogue.models import CellEntry, MotorEntry
 from evcalc.findings import Finding, messages, violations
 from evcalc.physics import battery as bp
 from evcalc.physics import drivetrain
+from evcalc.physics._array import Array
 from evcalc.sizing.demand import SUSTAINED, Demand, resistance
 from evcalc.sizing.objective import objective_of
 from evcalc.spec import Spec
@@ -381,7 +382,6 @@ def size_pack(
     if b.parallel != "auto":
         parallel = int(b.parallel)
         limited_by = "fixed in the spec"
-        findings += count_findings(n_energy, n_current, n_regen, parallel)
     else:
         limited_by = max(counts, key=lambda k: counts[k])
         parallel = max(1, counts[limited_by])
@@ -393,17 +393,13 @@ def size_pack(
     peak = max((c[0] for c in checks), default=0.0)
     peak_current = float(bp.pack_current(peak, v_low, r_pack)) if peak > 0 else 0.0
     sag = float(bp.terminal_voltage(v_low, r_pack, peak_current)) if peak > 0 else v_low
-    if peak > 0:
-        findings += sag_findings(peak, sag, limit_v, series, parallel)
     peak_kind = next((c[2] for c in checks if c[0] == peak), "continuous")
     peak_limit = next((c[1] for c in checks if c[0] == peak), cell.max_discharge_current)
     capacity = float(bp.pack_capacity(cell.capacity, parallel))
     energy = storage.energy
     cost = None if cell.price_usd is None else cell.price_usd * series * parallel
     mass = storage.mass
-    if b.pack_in_curb_mass:
-        findings += curb_mass_findings(mass, spec.vehicle.curb_mass)
-    return Pack(
+    pack = Pack(
         cell=cell,
         series=series,
         parallel=parallel,
@@ -441,6 +437,35 @@ def size_pack(
         soc_floor=floor,
         soc_low=soc_low,
     )
+    (by_parallel,), _ = at_parallel(spec, pack, [parallel])
+    return pack._replace(findings=(*findings, *by_parallel))
+
+
+def at_parallel(
+    spec: Spec, needs: Pack, parallel: Sequence[int]
+) -> tuple[list[list[Finding]], Array]:
+    """The findings that depend on the parallel count, for packs of each of ``parallel``
+    strings with the series count, cell and needs of ``needs`` (the strings the energy, the
+    peak and the regen current need; the terminal voltage under the peak at the end of the
+    usable range; a pack in the curb mass that weighs as much as it), and the packs' masses:
+    the pack step's own for its count, and a sweep's for each count it fixes. [kg]"""
+    cell, series, b = needs.cell, needs.series, spec.battery
+    counts = np.asarray(parallel, dtype=np.float64)
+    masses = np.asarray(bp.pack_mass(cell.mass, series, counts, b.pack_mass_factor))
+    peak, v_low = needs.peak_power, needs.voltage_low
+    sags = np.full(len(counts), v_low)
+    if peak > 0:
+        r_pack = bp.pack_resistance(cell.dc_resistance, series, counts)
+        sags = np.asarray(bp.terminal_voltage(v_low, r_pack, bp.pack_current(peak, v_low, r_pack)))
+    out = []
+    for k, n in enumerate(parallel):
+        found = count_findings(needs.n_energy, needs.n_current, needs.n_regen, n)
+        if peak > 0:
+            found += sag_findings(peak, float(sags[k]), needs.voltage_limit, series, n)
+        if b.pack_in_curb_mass:
+            found += curb_mass_findings(float(masses[k]), spec.vehicle.curb_mass)
+        out.append(found)
+    return out, masses
 
 
 def fixed_pack_findings(pack: Pack) -> list[Finding]:

@@ -70,8 +70,15 @@ class _PackNeeds(NamedTuple):
     without energy or current above the limit)."""
 
 
-_BY_PARALLEL = ("pack.terminal-voltage", "pack.curb-mass")
-"""Pack findings that depend on the parallel count, found per design instead."""
+_BY_PARALLEL = (
+    "pack.energy",
+    "pack.peak-current",
+    "pack.regen-current",
+    "pack.terminal-voltage",
+    "pack.curb-mass",
+)
+"""Pack findings that depend on the parallel count (:func:`evcalc.sizing.pack.at_parallel`),
+found per design instead."""
 _GROUPS: OrderedDict[str, _Group] = OrderedDict()
 _KEPT_GROUPS = 8
 _KEPT_PAIRS = 4096
@@ -196,35 +203,19 @@ def _pack_needs(group: _Group, pair: Design, key: tuple[float, float], series: i
     return needs
 
 
-def fixed_pack_findings(
-    spec: Spec, needs: Pack, series_findings: tuple[Finding, ...], parallel: list[int]
+def _fixed_packs(
+    spec: Spec, needs: _PackNeeds, parallel: list[int]
 ) -> tuple[list[list[Finding]], NDArray[np.float64]]:
-    """The pack step's findings for packs of ``parallel`` strings that the spec fixes, given
-    their needs sized with the parallel count left free; and the packs' masses. [kg]"""
-    from evcalc.physics import battery as bp
-    from evcalc.sizing.pack import count_findings, curb_mass_findings, labelled, sag_findings
+    """The pack step's findings for packs of ``parallel`` strings that the spec fixes (each
+    naming its pack), and their masses. [kg]"""
+    from evcalc.sizing.pack import at_parallel, labelled
 
-    cell, series = needs.cell, needs.series
-    counts = np.asarray(parallel, dtype=np.float64)
-    b = spec.battery
-    masses = np.asarray(bp.pack_mass(cell.mass, series, counts, b.pack_mass_factor))
-    peak, v_low = needs.peak_power, needs.voltage_low
-    sags = np.full(len(parallel), np.inf)
-    if peak > 0:
-        r_pack = bp.pack_resistance(cell.dc_resistance, series, counts)
-        sags = np.asarray(bp.terminal_voltage(v_low, r_pack, bp.pack_current(peak, v_low, r_pack)))
-    out = []
-    for k, n in enumerate(parallel):
-        found = [
-            *series_findings,
-            *count_findings(needs.n_energy, needs.n_current, needs.n_regen, n),
-        ]
-        if peak > 0:
-            found += sag_findings(peak, float(sags[k]), needs.voltage_limit, series, n)
-        if b.pack_in_curb_mass:
-            found += curb_mass_findings(float(masses[k]), spec.vehicle.curb_mass)
-        out.append(labelled(found, series, n, cell.id))
-    return out, masses
+    pack = needs.pack
+    found, masses = at_parallel(spec, pack, parallel)
+    return [
+        labelled([*needs.findings, *more], pack.series, n, pack.cell.id)
+        for n, more in zip(parallel, found, strict=True)
+    ], masses
 
 
 def _scatter(values: list[Any], at: list[int], n: int) -> list[Any]:
@@ -387,7 +378,7 @@ def _pack_columns(
         u, s = int(u_sorted[a]), int(s_sorted[a])
         needs = _pack_needs(group, designed[u], keys[u], s)
         counts = p_rows[members].tolist()
-        found, group_masses = fixed_pack_findings(spec, needs.pack, needs.findings, counts)
+        found, group_masses = _fixed_packs(spec, needs, counts)
         masses[members] = group_masses
         windows[:, members] = np.array(_usable(group, s))[:, None]
         for k, i in enumerate(members.tolist()):
