@@ -321,8 +321,12 @@ def test_a_rule_switched_off_does_not_hide_an_infeasible_design(tmp_path: Path) 
     # the range the design lacks is still a verdict, now carried by design.verdicts
     verdicts = result(design, "design.verdicts")
     assert not verdicts.passed
-    assert "range" in verdicts.message and "short of the required" in verdicts.message
-    assert verdicts.line is None  # no line applies: the file as a whole
+    assert verdicts.findings == ("pack.energy", "cycle.range")
+    short = verdicts.owns[1]
+    assert short.code == "cycle.range" and short.value < short.limit
+    # it points at the spec line of the first finding it carries: the fixed parallel count
+    assert verdicts.key == "battery.parallel"
+    assert verdicts.line == line_of(path, "battery.parallel")
 
 
 def test_full_pack_above_the_controller(tmp_path: Path) -> None:

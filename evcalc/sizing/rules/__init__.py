@@ -237,6 +237,9 @@ def _verdicts(design: Design, results: list[RuleResult]) -> RuleResult:
             if not design.reasons
             else "every step's verdict is one of the failing rules above"
         ),
+        # the spec key and line of the first finding it accounts for
+        key=found[0].key if found else None,
+        line=found[0].line if found else None,
         sense="at least",
         owns=tuple(found),
         findings=tuple(dict.fromkeys(f.code for f in found)),
