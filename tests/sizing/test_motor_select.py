@@ -238,7 +238,17 @@ def test_fixed_ratio_outside_the_interval_is_infeasible(tmp_path: Path) -> None:
     spec = _spec(tmp_path, powertrain={"gear_ratio": 12.0, "motor": "test-light"})
     design = run(spec, str(tmp_path / "spec.toml"), SIZE_STEPS)
     assert not design.feasible
-    assert "outside" in design.reasons[0] and "test-light" in design.reasons[0]
+    (found,) = [f for f in design.findings if f.severity == "violation"]
+    assert found.code == "motor.none-feasible" and found.key == "powertrain.motor"
+    assert found.facts["judged"] == 1
+    assert [motor for motor, _ in found.facts["closest"]] == ["test-light"]
+    # rejected for its ratio: the interval it allows (see test_selection_by_hand), without 12
+    assert design.motor is not None and design.motor.motor is None
+    (light,) = design.motor.candidates
+    assert light.motor.id == "test-light" and not light.feasible and light.ratio is None
+    assert light.gear_min is not None and light.gear_max is not None
+    assert light.gear_min == pytest.approx(5.988, rel=1e-3)
+    assert light.gear_max == pytest.approx(9.425, rel=1e-3) and light.gear_max < 12.0
 
 
 def test_unknown_motor_id_is_an_input_error(tmp_path: Path) -> None:

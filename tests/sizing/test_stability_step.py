@@ -107,7 +107,19 @@ def test_margins_and_infeasible_turn() -> None:
     assert m.need == pytest.approx((40 / 3.6) ** 2 / (10 * G))
     assert m.margin == pytest.approx(0.8 / m.need)
     assert not design.feasible
-    assert "turn" in design.reasons[0] and "margin 0.64" in design.reasons[0]
+    (found,) = design.findings
+    assert found.code == "stability.lateral" and found.key == "requirements.turn"
+    # the record keeps m/s^2: v^2 / R against mu g
+    assert found.value == pytest.approx((40 / 3.6) ** 2 / 10, rel=1e-12)
+    assert found.limit == pytest.approx(0.8 * G, rel=1e-12)
+    assert found.margin == pytest.approx(m.margin, rel=1e-12)
+    assert found.margin == pytest.approx(0.6355, abs=5e-5)
+    assert found.facts["limited_by"].startswith("slide")
+    # golden sentence: the turn in g (the record's m/s^2 over its gravity), the margin to 2 digits
+    assert found.message == (
+        "the required turn needs 1.26 g but slide (the tyres slide before it tips) limits it to "
+        "0.8 g (margin 0.64); try grippier tyres or a gentler requirement"
+    )
 
 
 def test_grade_requirement_beyond_traction_is_infeasible() -> None:
@@ -129,7 +141,13 @@ def test_grade_requirement_beyond_traction_is_infeasible() -> None:
     assert design.stability.grade_limit == pytest.approx(1.2 / 2.9)
     assert design.margins["grade"].limit == pytest.approx(expected, rel=1e-4)
     assert design.margins["grade"].margin == pytest.approx(expected / 0.5, rel=1e-4)
-    assert not design.feasible and "traction" in design.reasons[0]
+    assert not design.feasible
+    (found,) = design.findings
+    assert found.code == "stability.grade" and found.key == "requirements.grade"
+    assert found.value == pytest.approx(0.5, rel=1e-12) and found.unit == ""
+    assert found.limit == pytest.approx(expected, rel=1e-4)
+    assert found.margin == pytest.approx(expected / 0.5, rel=1e-4)
+    assert found.facts["limited_by"].startswith("traction")
 
 
 def test_traction_cap_limits_the_torque_passed_on() -> None:
