@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from evcalc.catalogue.loader import load_catalogue
 from evcalc.catalogue.models import CellEntry
 from evcalc.errors import InputError
+from evcalc.findings import Finding, violations
 from evcalc.physics import battery as bp
 from evcalc.physics.ocv import OCV_CURVES
 from evcalc.pipeline import SIZE_STEPS, Design, run
@@ -238,6 +239,10 @@ def _only_pack(design: Design) -> Pack:
     return design.packs[0]
 
 
+def _warnings(pack: Pack) -> list[Finding]:
+    return [f for f in pack.findings if f.severity == "warning"]
+
+
 def _road_load(m: float, v: float, f0: float, cd: float, area: float, g: float = G) -> float:
     return f0 * m * g + 0.5 * RHO * cd * area * v * v
 
@@ -347,8 +352,12 @@ def test_lecture_battery_example(spec_file: str) -> None:
     assert pack.voltage_max == pytest.approx(14 * 4.2, rel=1e-12)
     assert pack.voltage_min == pytest.approx(35.0, rel=1e-12)
     assert pack.voltage_nominal == pytest.approx(50.4, rel=1e-12)
-    assert len(pack.warnings) == 1
-    assert "35 V" in pack.warnings[0] and "40 V" in pack.warnings[0]
+    (warning,) = _warnings(pack)
+    assert warning.code == "pack.controller-minimum" and warning.key == "powertrain.motor"
+    assert warning.value == pytest.approx(35.0, rel=1e-12)  # 14 x 2.5 V
+    assert warning.limit == pytest.approx(40.0, rel=1e-12)
+    assert warning.facts["series"] == 14
+    assert warning.facts["cell_cutoff"] == pytest.approx(2.5, rel=1e-12)
 
     # Usable energy: the OCV curve above the 40 V limit (max(14 x 2.5 V, 40 V)), 2.857 V per
     # cell. The 25R's curve is Kim's NCA curve (2.7-4.2 V) mapped onto 2.5-4.2 V: 2.857 V there
@@ -457,8 +466,11 @@ def test_paper_pack_100s60p(spec_file: str) -> None:
     assert pack.voltage_max == pytest.approx(420.0, rel=1e-12)
     assert pack.voltage_min == pytest.approx(250.0, rel=1e-12)
     assert pack.window is not None and pack.voltage_max <= pack.window[1]
-    assert len(pack.warnings) == 1
-    assert "250 V" in pack.warnings[0] and "288 V" in pack.warnings[0]
+    (warning,) = _warnings(pack)
+    assert warning.code == "pack.controller-minimum"
+    assert warning.value == pytest.approx(250.0, rel=1e-12)  # 100 x 2.5 V
+    assert warning.limit == pytest.approx(288.0, rel=1e-12)
+    assert warning.facts["series"] == 100
     assert pack.feasible, pack.reasons
     assert [f.code for f in design.findings_by_step["pack"]] == ["pack.controller-minimum"]
     assert pack.mass == pytest.approx(6000 * 0.070 * 1.4, rel=1e-12)  # 588 kg (estimated)
@@ -675,7 +687,11 @@ def test_parallel_is_the_largest_need(spec_file: str, p: dict[str, Any]) -> None
     assert pack.parallel == max(needs.values())
     assert needs[pack.limited_by] == pack.parallel
     # feasible, unless the pack outweighs the vehicle
-    assert pack.feasible or all("curb mass" in r for r in pack.reasons)
+    for found in violations(pack.findings):
+        assert found.code == "pack.curb-mass"
+        assert found.value == pytest.approx(pack.mass, rel=1e-12)
+        assert found.limit == pytest.approx(p["curb_mass"], rel=1e-12)
+        assert found.margin is not None and found.margin <= 1.0
     # the energy need is the smallest N whose usable energy covers the range: a string's
     # usable energy is 0.9 x its OCV energy above the higher of the cells' cut-off and the
     # motor's 70 V minimum
@@ -723,14 +739,18 @@ def test_fixed_parallel_below_the_energy_need_is_infeasible(spec_file: str) -> N
     assert pack.parallel == 50 and pack.n_energy == 77
     # (and the warning that the controller's 40 V minimum lies above the cells' 35 V cut-off)
     assert [(f.code, f.value, f.limit) for f in pack.findings] == [
-        ("pack.controller-minimum", 35.0, 40.0),
+        ("pack.controller-minimum", pytest.approx(35.0, rel=1e-12), pytest.approx(40.0, rel=1e-12)),
         ("pack.energy", 50, 77),
     ]
-    assert pack.reasons == ["energy needs 77 in parallel, the spec fixes 50"]
+    # the energy is the one violation: 50 of the 77 strings
+    (short,) = violations(pack.findings)
+    assert short.code == "pack.energy" and short.unit == ""
+    assert short.margin == pytest.approx(50 / 77, rel=1e-12)
     assert pack.energy / WH == pytest.approx(14 * 50 * 9.0, rel=1e-12)
     assert pack.usable_energy == pytest.approx(50 * _string(pack.cell, 14, 40.0).usable, rel=1e-9)
     found = design.findings_by_step["pack"][1]
     assert found.code == "pack.energy" and found.facts["cell"] == "samsung-inr18650-25r"
+    assert (found.value, found.limit) == (50, 77) and found.facts["fixed"] == "14s50p"
     assert found.key == "battery.parallel"
     # (the cycle itself would do with 50 strings, 200.2 km on the trapezoid: the lecture's
     # rated-power method asks 8.594 kWh where the trapezoid draws 5.61 kWh and the pack's
@@ -742,22 +762,29 @@ def test_fixed_parallel_below_the_energy_need_is_infeasible(spec_file: str) -> N
 @pytest.mark.parametrize(
     ("base", "series", "full", "ceiling"),
     [
-        (LECTURE, 15, "63 V", "60 V"),  # 15 x 4.2 V against the 40-60 V window
-        (PAPER, 103, "432.6 V", "432 V"),  # 103 x 4.2 V against 360 V + 20 %
+        (LECTURE, 15, 63.0, 60.0),  # 15 x 4.2 V against the 40-60 V window
+        (PAPER, 103, 432.6, 432.0),  # 103 x 4.2 V against 360 V + 20 %
     ],
 )
 def test_fixed_series_above_the_controller_maximum_is_infeasible(
-    spec_file: str, base: dict[str, dict[str, Any]], series: int, full: str, ceiling: str
+    spec_file: str, base: dict[str, dict[str, Any]], series: int, full: float, ceiling: float
 ) -> None:
     design = _size(_spec(base, battery={"series": series}), spec_file)
     pack = _only_pack(design)
     assert design.pack is pack and not design.feasible  # reported, with why it does not fit
     assert pack.series == series
     assert pack.voltage_max == pytest.approx(series * 4.2, rel=1e-12)
-    assert len(pack.reasons) >= 1
-    assert f"reach {full} when full" in pack.reasons[0]
-    assert f"above the controller's {ceiling}" in pack.reasons[0]
-    assert any(full in r for r in design.reasons)
+    over = violations(pack.findings)[0]
+    assert over.code == "pack.max-voltage" and over.key == "battery.series"
+    assert over.value == pytest.approx(full, rel=1e-12)
+    assert over.limit == pytest.approx(ceiling, rel=1e-12)
+    assert over.facts["series"] == series
+    # the design reports it for the pack the spec fixes
+    found = [f for f in design.findings if f.code == "pack.max-voltage"]
+    assert [(f.value, f.limit) for f in found] == [
+        (pytest.approx(full, rel=1e-12), pytest.approx(ceiling, rel=1e-12))
+    ]
+    assert found[0].facts["fixed"] == f"{series}s{pack.parallel}p"
 
 
 # --- mass closure -------------------------------------------------------------------------------
@@ -830,10 +857,14 @@ def test_mass_closure_that_cannot_carry_itself(spec_file: str) -> None:
     )
     design = _size(spec, spec_file)
     assert not design.feasible
-    reason = next(r for r in design.reasons if "cannot carry itself" in r)
-    # the gain the secant measured, printed to 3 digits, is the hand-computed 1.12 (the ceil()
-    # of N and the aero-free 20 km/h keep it within a few per cent)
-    measured = float(reason.split("needs ")[1].split(" kg")[0])
+    (diverges,) = [f for f in design.findings if f.code == "pack.mass-closure-diverges"]
+    assert diverges.key == "battery.pack_in_curb_mass" and diverges.unit == "kg"
+    # the last pack mass tried, and the heavier pack it asks for
+    assert diverges.value == pytest.approx(design.closure[-1], rel=1e-12)
+    assert diverges.facts["mass_out"] > diverges.value
+    # the gain the secant measured is the hand-computed 1.12 (the ceil() of N and the
+    # aero-free 20 km/h keep it within a few per cent)
+    measured = diverges.facts["slope"]
     assert measured == pytest.approx(gain, rel=0.05)
     assert measured >= 1.0
 
@@ -1063,13 +1094,20 @@ def test_fixed_pack_that_sags_below_the_controller_minimum_is_infeasible(spec_fi
     assert pack.sag_voltage == pytest.approx(sag, rel=1e-5)
     assert pack.n_energy == 0 and pack.n_regen == 1
     assert pack.n_current == 5  # what keeps 40 V (see the lecture example)
-    assert pack.reasons[0] == "peak current needs 5 in parallel, the spec fixes 3"
-    sags = [r for r in pack.reasons if "sags to" in r]
-    assert len(sags) == 1 and len(pack.reasons) == 2
-    assert "2.202 kW" in sags[0] and "below the 40 V limit" in sags[0]
-    printed = float(sags[0].split("sags to ")[1].split(" V")[0])
-    assert printed == pytest.approx(sag, abs=0.005)  # printed to 4 digits
-    assert any("sags to" in r for r in design.reasons)
+    short, sags = violations(pack.findings)
+    assert short.code == "pack.peak-current" and (short.value, short.limit) == (3, 5)
+    assert sags.code == "pack.terminal-voltage" and sags.key == "battery.parallel"
+    assert sags.value == pytest.approx(sag, rel=1e-5)
+    assert sags.limit == pytest.approx(40.0, rel=1e-12)
+    assert sags.facts["peak_power"] == pytest.approx(peak, rel=1e-9)
+    assert (sags.facts["series"], sags.facts["parallel"]) == (14, 3)
+    (found,) = [f for f in design.findings if f.code == "pack.terminal-voltage"]
+    assert found.value == pytest.approx(sag, rel=1e-5) and found.facts["fixed"] == "14s3p"
+    # golden sentence: the fixed pack named, the peak in kW (the record's W), 4 digits
+    assert found.message == (
+        "the 14s3p pack of samsung-inr18650-25r: at peak power (2.202 kW) and the end of the "
+        "usable range the terminal voltage sags to 38.31 V, below the 40 V limit"
+    )
 
 
 def test_controller_current_limit_raises_the_parallel_count(spec_file: str) -> None:
