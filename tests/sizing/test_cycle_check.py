@@ -72,7 +72,15 @@ def test_an_underpowered_motor_falls_short_where_the_cycle_climbs_hardest() -> N
         assert v.worst > v.limit and v.unit == "N m"
         assert 0.0 <= v.start < v.end <= cycle.duration + 1e-9
         assert v.steps >= 1
-        assert f"{v.start:.0f} s" in v.message or f"{v.end:.0f} s" in v.message
+        # the finding carries the run's times and figures (SI: N m is its own)
+        f = v.finding
+        assert f.code == "cycle.motor-torque" and f.key == "requirements.cycle"
+        assert f.facts["start"] == pytest.approx(v.start, abs=1e-9)
+        assert f.facts["end"] == pytest.approx(v.end, abs=1e-9)
+        assert f.facts["steps"] == v.steps
+        assert f.value == pytest.approx(v.worst, rel=1e-12)
+        assert f.limit == pytest.approx(v.limit, rel=1e-12)
+        assert f.margin is not None and f.margin < 1
     # the hardest launch of US06 (about 3.8 m/s^2 near 14-20 s from rest) is among them
     assert any(v.start < 30 for v in torque)
 
@@ -86,7 +94,11 @@ def test_a_pack_too_small_runs_empty_and_misses_the_range() -> None:
     kinds = {v.kind for v in check.violations}
     assert "soc" in kinds or "cell_current" in kinds or "terminal_voltage" in kinds
     assert check.range is not None and check.range < spec.requirements.range
-    assert any("range" in r for r in check.reasons)
+    (short,) = [f for f in check.findings if f.code == "cycle.range"]
+    assert short.value == pytest.approx(check.range, rel=1e-12)
+    assert short.limit == pytest.approx(spec.requirements.range, rel=1e-12)
+    assert short.unit == "m" and short.facts["cycle"] == "wltc3b"
+    assert short.key == "requirements.range"
 
 
 def test_capped_speed_is_not_a_violation_by_itself() -> None:
@@ -134,7 +146,13 @@ def test_an_underpowered_design_falls_behind_and_says_where() -> None:
     assert np.all(check.driven.speed <= cycle.speed + 1e-9)
     behind = [v for v in check.violations if v.kind == "trace"]
     assert behind and all(v.worst > 2.0 and v.unit == "km/h" for v in behind)
-    assert any("behind the cycle" in r for r in check.reasons)
+    # the findings keep m/s, against the 2 km/h tolerance
+    found = [f for f in check.findings if f.code == "cycle.trace"]
+    assert found == [v.finding for v in behind]
+    for v, f in zip(behind, found, strict=True):
+        assert f.value == pytest.approx(v.worst * KMH, rel=1e-12)
+        assert f.limit == pytest.approx(2.0 * KMH, rel=1e-12)
+        assert (f.facts["start"], f.facts["end"]) == pytest.approx((v.start, v.end), abs=1e-9)
 
 
 def test_dc_model_traces_follow_tau_k_i_and_v_r_i_k_w() -> None:
