@@ -172,7 +172,10 @@ def test_each_rule_fails_a_threshold_the_design_cannot_meet(
     assert r.key == f"rules.{rule_id}"
     assert r.line == line_of(path, f"rules.{rule_id}")
     if rule(rule_id).threshold == "margin":
-        assert r.min_margin == 1000 and "at least 1000 asked" in r.message
+        # the requirement itself is met (margin 1 or more): only the 1000 asked fails it, and
+        # the rule owns no finding of the (feasible) design
+        assert r.min_margin == 1000 and r.margin >= 1.0 - 1e-3
+        assert r.owns == () and r.findings == rule(rule_id).findings
     else:
         assert r.min_margin == 1.0
 
@@ -236,7 +239,9 @@ def test_acceleration_beyond_traction(tmp_path: Path) -> None:
     # the launch rate plus the road load per unit mass, as the rule judges it
     assert found.code == "stability.acceleration" and found.value == pytest.approx(r.value)
     assert found.value > 7.0
-    assert r.message == found.message
+    # the rule's verdict is the step's finding, with its figures
+    assert r.owns == (found,) and r.findings == ("stability.acceleration",)
+    assert found.limit == pytest.approx(r.limit) and found.margin == pytest.approx(r.margin)
     assert r.line == line_of(path, "requirements.acceleration")
     # the verdict is the rule's: design.verdicts does not repeat it
     assert result(design, "design.verdicts").passed
@@ -253,7 +258,15 @@ def test_a_motor_that_cannot_follow_the_cycle(tmp_path: Path) -> None:
     design = design_of(path)
     torque = result(design, "motor.peak-torque")
     assert not torque.passed and torque.margin is not None and torque.margin < 1
-    assert "the design cannot follow the cycle" in torque.message
+    # it owns the cycle's runs of steps beyond the peak envelope, each with its times
+    assert torque.findings == ("cycle.motor-torque",)
+    assert torque.owns and all(f.code == "cycle.motor-torque" for f in torque.owns)
+    assert torque.owns == tuple(f for f in design.findings if f.code == "cycle.motor-torque")
+    for f in torque.owns:
+        assert f.value > f.limit > 0 and f.unit == "N m"
+        assert 0.0 <= f.facts["start"] < f.facts["end"]
+    # the rule's figures are those of the worst step, at or below the worst run's margin
+    assert torque.margin <= min(f.margin for f in torque.owns) * (1 + 1e-9)
     trace = result(design, "cycle.trace")
     assert not trace.passed and trace.value is not None and trace.value > 2.0
     assert trace.line == line_of(path, "requirements.cycle")
@@ -321,9 +334,12 @@ def test_a_rule_switched_off_does_not_hide_an_infeasible_design(tmp_path: Path) 
     # the range the design lacks is still a verdict, now carried by design.verdicts
     verdicts = result(design, "design.verdicts")
     assert not verdicts.passed
+    # the fixed pack's strings short of the energy, and the range short on the cycle
     assert verdicts.findings == ("pack.energy", "cycle.range")
-    short = verdicts.owns[1]
-    assert short.code == "cycle.range" and short.value < short.limit
+    energy, short = verdicts.owns
+    assert energy.code == "pack.energy" and energy.value == 40 and energy.limit > 40
+    assert short.code == "cycle.range" and short.value is not None and short.limit is not None
+    assert short.value < short.limit == pytest.approx(200e3)
     # it points at the spec line of the first finding it carries: the fixed parallel count
     assert verdicts.key == "battery.parallel"
     assert verdicts.line == line_of(path, "battery.parallel")
@@ -350,11 +366,11 @@ def test_rules_that_cannot_be_judged_fail_with_the_earlier_verdict(tmp_path: Pat
     assert design.rules is not None and design.motor is not None and design.motor.motor is None
     (found,) = design.findings_by_step["motor"]
     assert found.code == "motor.none-feasible"
-    reason = found.message
     for rule_id in ("motor.top-speed", "motor.peak-torque", "pack.cell-current", "range"):
         r = result(design, rule_id)
-        assert not r.passed and r.value is None and r.margin is None
-        assert r.message.startswith("cannot be judged: the motor step") and reason in r.message
+        assert not r.passed and r.value is None and r.limit is None and r.margin is None
+        # blocked by the motor step: it carries that step's verdict
+        assert r.owns == (found,) and r.findings == rule(rule_id).findings
     # the stability step did its part: its rules are judged
     assert result(design, "stability.grade").margin is not None
     assert result(design, "design.verdicts").passed
@@ -367,7 +383,12 @@ def test_a_payload_beyond_the_gross_mass(tmp_path: Path) -> None:
     r = result(design, "mass.gross")
     assert not r.passed
     assert r.value == pytest.approx(3600.0) and r.limit == pytest.approx(3500.0)
-    assert "payload 1200 kg" in r.message
+    assert r.margin == pytest.approx(3500.0 / 3600.0) and r.unit == "kg"
+    # the value is the curb mass and the payload that broke it; no step's finding is owned
+    mass = design.demand.mass
+    assert mass.payload == pytest.approx(1200.0) and mass.pack == pytest.approx(0.0, abs=1e-12)
+    assert r.value == pytest.approx(mass.curb + mass.payload)
+    assert r.owns == () and r.findings == ()
     assert r.line == line_of(path, "rules.mass.gross")
     assert [f.id for f in design.rules.failed] == ["mass.gross"] if design.rules else False
 
@@ -467,9 +488,8 @@ def test_a_tiny_cell_current_on_the_cycle_warns_of_nothing_and_changes_nothing()
         after = evaluate_rules(design, spec_key_lines(spec))
     found = next(r for r in after.results if r.id == "pack.cell-current")
     # the step that draws almost nothing is not the worst one
-    assert (found.value, found.limit, found.message) == (
-        before.value,
-        before.limit,
-        before.message,
+    assert found.passed == before.passed and found.owns == before.owns
+    assert (found.value, found.limit, found.margin) == pytest.approx(
+        (before.value, before.limit, before.margin), rel=1e-12
     )
     assert found.value is not None and found.value > 1.0
