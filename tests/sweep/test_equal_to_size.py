@@ -150,9 +150,9 @@ def test_payload_and_series_in_the_batch_as_size_does(tmp_path: Path) -> None:
 
 
 def test_infeasible_designs_in_the_batch_give_size_s_reasons(tmp_path: Path) -> None:
-    # ratio 6 is below the motor's interval (the motor step fails); 12 strings break the
-    # cell current and the terminal voltage on the cycle (runs of steps) and fall short of
-    # the energy, the peak and the range; 30 strings pass
+    # ratio 6 is below the motor's interval (the motor step fails); 12 strings fall short of
+    # the energy, the peak and the regen current, sag below the voltage limit, break the cell
+    # current on the cycle (a run of steps) and fall short of the range; 30 strings pass
     base = write_spec(tmp_path, "fixed", FIXED)
     ratios, parallels = ["6", "11.8"], ["12", "30"]
     out = tmp_path / "rows.csv"
@@ -171,7 +171,7 @@ def test_infeasible_designs_in_the_batch_give_size_s_reasons(tmp_path: Path) -> 
     assert code == 0, err
     rows = read_rows(out)
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 4
-    reasons = []
+    reasons, designs = [], []
     for i, (ratio, parallel) in enumerate((r, p) for r in ratios for p in parallels):
         spec = write_spec(
             tmp_path,
@@ -184,6 +184,21 @@ def test_infeasible_designs_in_the_batch_give_size_s_reasons(tmp_path: Path) -> 
         assert rows[i]["reasons"] == "; ".join(expected["reasons"])
         assert (rows[i]["feasible"] == "true") == expected["feasible"]
         reasons.append(rows[i]["reasons"])
-    assert "no catalogue motor meets the demand" in reasons[0]
-    assert "cell current" in reasons[2] and " s " in reasons[2]  # a run of steps, with times
-    assert reasons[3] == ""
+        designs.append(expected)
+    # the rows' reasons are the sentences of these findings
+    codes = [[f["code"] for f in d["findings"] if f["severity"] == "violation"] for d in designs]
+    assert codes[0] == codes[1] == ["motor.none-feasible"]
+    assert codes[2] == [
+        "pack.energy",
+        "pack.peak-current",
+        "pack.regen-current",
+        "pack.terminal-voltage",
+        "cycle.cell-current",
+        "cycle.range",
+    ]
+    cell = next(f for f in designs[2]["findings"] if f["code"] == "cycle.cell-current")
+    assert cell["unit"] == "A" and cell["value"] > cell["limit"] > 0
+    (run,) = designs[2]["cycle"]["violations"]  # a run of steps, with its times
+    assert run["kind"] == "cell_current" and 0 < run["start_s"] < run["end_s"]
+    assert run["limit"] == pytest.approx(cell["limit"], rel=1e-12)
+    assert codes[3] == [] and reasons[3] == ""
