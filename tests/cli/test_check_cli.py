@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 from evcalc.cli import app
 from evcalc.toml_lines import spec_key_lines
 from tests.conftest import ROOT, SPECS
-from tests.sizing.test_rules import derived
+from tests.sizing.test_rules import derived, design_of, result
 
 runner = CliRunner()
 SPEC_ARGS = [str(s) for s in SPECS]
@@ -53,8 +53,13 @@ def test_text_names_the_failing_rule_and_why(specs: dict[str, Path]) -> None:
     code, out, _ = run("check", str(specs["strict"]))
     assert code == 1
     assert re.search(r"stability\.acceleration .*FAIL", out)
+    # the rule's figures: the acceleration margin the car has, below the 1.5 asked
+    r = result(design_of(specs["strict"]), "stability.acceleration")
+    assert not r.passed and r.min_margin == 1.5
+    assert r.margin == pytest.approx(1.32, abs=5e-3)
+    assert r.owns == ()  # the requirement itself is met: no verdict of the step
     words = " ".join(out.split())  # the why column wraps
-    assert "(margin 1.32, at least 1.5 asked)" in words
+    assert " ".join(r.message.split()) in words
     assert re.search(r"1 of \d+ rules fail: stability\.acceleration", words)
 
 
@@ -88,7 +93,10 @@ def test_junit_is_one_suite_per_spec_and_one_case_per_rule(specs: dict[str, Path
     failed = [c for c in heavy.findall("testcase") if c.find("failure") is not None]
     assert [c.get("name") for c in failed] == ["mass.gross"]
     failure = failed[0].find("failure")
-    assert failure is not None and "3500 kg" in (failure.get("message") or "")
+    gross = result(design_of(specs["heavy"]), "mass.gross")
+    assert gross.limit == pytest.approx(3500.0) and gross.value == pytest.approx(3600.0)
+    assert failure is not None and failure.get("message") == gross.message
+    assert failure.get("type") == "mass.gross"
     assert unknown.get("tests") == "1" and unknown.get("errors") == "1"
     error = unknown.find("testcase/error")
     assert error is not None and "vehicle.curb_mas" in (error.get("message") or "")
@@ -100,10 +108,12 @@ def test_github_points_at_the_line_that_sets_the_limit(specs: dict[str, Path]) -
     assert code == 1
     line = spec_key_lines(heavy).get("rules.mass.gross")
     assert line is not None and "mass.gross" in heavy.read_text().splitlines()[line - 1]
+    # the one failing rule, at the line that sets its limit, with its message
+    gross = result(design_of(heavy), "mass.gross")
+    assert not gross.passed and gross.line == line
+    assert gross.value == pytest.approx(3600.0) and gross.limit == pytest.approx(3500.0)
     assert out.splitlines() == [
-        f"::error file={heavy},line={line},title=evcalc mass.gross::"
-        "gross mass 3600 kg (curb 2400 kg + payload 1200 kg) is 100 kg above the 3500 kg "
-        "limit: lower the payload or the curb mass"
+        f"::error file={heavy},line={line},title=evcalc mass.gross::{gross.message}"
     ]
 
 

@@ -192,7 +192,22 @@ def test_infeasible_design_exits_1(tmp_path: Path) -> None:
     path = tmp_path / "rocket.toml"
     path.write_text(CITY.replace('time = "12 s"', 'time = "0.00001 s"'))
     code, out, _ = run("size", str(path))
-    assert code == 1 and "Infeasible" in out and "relax" in out
+    assert code == 1 and "Infeasible" in out
+    code, text, _ = run("size", str(path), "--json")
+    data = json.loads(text)
+    assert code == 1 and not data["feasible"]
+    # beyond the tyres, beyond any motor power, and so no motor
+    found = [f for f in data["findings"] if f["severity"] == "violation"]
+    assert [f["code"] for f in found] == [
+        "stability.acceleration",
+        "demand.acceleration-unreachable",
+        "motor.none-feasible",
+    ]
+    assert found[0]["value"] > found[0]["limit"] > 0 and found[0]["margin"] < 1e-3
+    assert found[1]["unit"] == "s" and found[1]["limit"] == pytest.approx(1e-5)
+    # the text lists every verdict (whitespace aside: it wraps)
+    verdicts = "".join(out.rsplit("Infeasible:", 1)[1].split())
+    assert all("".join(f["message"].split()) in verdicts for f in found)
 
 
 def test_real_console_script_on_a_malformed_spec(tmp_path: Path) -> None:

@@ -12,6 +12,7 @@ import pytest
 from typer.testing import CliRunner
 
 from evcalc.cli import app
+from evcalc.findings import KIND_CODES
 from tests.conftest import ROOT, SPECS
 
 runner = CliRunner()
@@ -83,9 +84,22 @@ def test_a_harder_cycle_names_each_violation_with_its_time() -> None:
     for v in violations:
         assert set(v) == VIOLATION_KEYS
         assert 0 <= v["start_s"] <= v["end_s"] <= data["cycle"]["duration_s"]
-    assert any("range" in r for r in data["reasons"]) or violations
+    # a finding for each run, in order, and the range US06 leaves short of the 200 km
+    found = [f for f in data["findings"] if f["severity"] == "violation"]
+    assert [f["code"] for f in found] == [KIND_CODES[v["kind"]] for v in violations] + [
+        "cycle.range"
+    ]
+    short = found[-1]
+    assert short["value"] == pytest.approx(data["cycle"]["range_km"] * 1000, rel=1e-9)
+    assert short["limit"] == pytest.approx(data["cycle"]["range_needed_km"] * 1000, rel=1e-9)
+    assert short["value"] < short["limit"] == pytest.approx(200e3)
     code, text, _ = run("cycle", CITY, "--cycle", "us06")
-    assert code == 1 and "Infeasible" in text and " s" in text
+    assert code == 1 and "Infeasible" in text
+    # the text shows each run in its table and every verdict of the JSON (whitespace aside)
+    for v in violations:
+        assert any(line.split()[:1] == [v["kind"]] for line in text.splitlines()), v["kind"]
+    shown = "".join(text.split())
+    assert all("".join(r.split()) in shown for r in data["reasons"])
 
 
 @pytest.mark.parametrize("spec", SPECS, ids=[s.stem for s in SPECS])
