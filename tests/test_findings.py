@@ -11,7 +11,9 @@ from typer.testing import CliRunner
 
 from evcalc.cli import app
 from evcalc.findings import CODES, Finding, messages
+from evcalc.pipeline import SIZE_STEPS, run
 from evcalc.rule_set import RULES
+from evcalc.spec import load_spec
 from tests.conftest import ROOT
 from tests.sweep.helpers import FIXED, write_spec
 
@@ -34,7 +36,7 @@ def test_a_margin_reads_the_sense_of_its_code() -> None:
     short = Finding("cycle.range", 150e3, 200e3, {"cycle": "wltc3b"})
     assert short.margin == pytest.approx(0.75) and short.sense == "at least"
     assert short.unit == "m" and short.step == "cycle" and short.key == "requirements.range"
-    # the sentence shows km; the record keeps metres
+    # golden sentence: the sentence shows km; the record keeps metres
     assert short.message == "range 150 km on wltc3b is short of the required 200 km"
     assert messages([short, Finding("pack.controller-minimum", 1.0, 2.0, {})]) == [short.message]
 
@@ -97,7 +99,15 @@ def test_an_infeasible_design_has_a_finding_for_every_reason(tmp_path: Path) -> 
     assert not verdicts["passed"]
     assert verdicts["findings"] == ["motor.none-feasible"]
     blocked = rules["motor.acceleration-time"]
-    assert not blocked["passed"] and blocked["message"].startswith("cannot be judged: the demand")
+    assert not blocked["passed"]
+    assert blocked["value"] is None and blocked["limit"] is None and blocked["margin"] is None
+    # blocked by the demand step: the rule carries that step's finding
+    design = run(load_spec(path), str(path), SIZE_STEPS)
+    assert design.rules is not None
+    (judged,) = [r for r in design.rules.results if r.id == "motor.acceleration-time"]
+    assert [(f.step, f.code) for f in judged.owns] == [
+        ("demand", "demand.acceleration-unreachable")
+    ]
 
 
 def test_a_fixed_pack_too_small_has_its_figures_and_owning_rules(tmp_path: Path) -> None:
