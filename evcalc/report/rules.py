@@ -311,7 +311,7 @@ def check_github(outcomes: Sequence[Outcome]) -> str:
             continue
         blocked: dict[str, list[RuleResult]] = {}
         for r in d.rules.failed:
-            if r.value is None and r.message.startswith("cannot be judged"):
+            if r.blocked:
                 blocked.setdefault(r.message, []).append(r)
             else:
                 out.append(_annotation(o.file, r.line, f"evcalc {r.id}", r.message))

@@ -61,6 +61,8 @@ class RuleResult(NamedTuple):
     findings: tuple[str, ...] = ()
     """The finding codes the rule owns (``design.verdicts``: those of the violations it
     accounts for in this design)."""
+    blocked: bool = False
+    """Not judged: an earlier step found the design infeasible (the failure is its)."""
 
 
 class SkippedRule(NamedTuple):
@@ -179,6 +181,7 @@ def evaluate_rules(design: Design, lines: KeyLines | None = None) -> RuleReport:
                     line or None,
                     owns=outcome.owns,
                     findings=r.findings,
+                    blocked=True,
                 )
             )
             continue
