@@ -361,5 +361,15 @@ def finding_dict(f: Finding) -> dict[str, Any]:
         "margin": _num(f.margin),
         "key": f.key,
         "line": f.line,
+        "facts": {name: _fact(value) for name, value in sorted(f.facts.items())},
         "message": f.message,
     }
+
+
+def _fact(value: object) -> object:
+    """A finding's fact as JSON data (numbers in SI, tuples as lists)."""
+    if isinstance(value, tuple | list):
+        return [_fact(v) for v in value]
+    if isinstance(value, float):
+        return _num(value)
+    return value
