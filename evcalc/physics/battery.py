@@ -33,15 +33,21 @@ FloatArray = NDArray[np.float64]
 
 __all__ = [
     "c_rate",
+    "cell_current",
     "heat_power",
+    "matched_load_current",
     "max_power",
     "pack_capacity",
     "pack_current",
+    "pack_current_of_cells",
     "pack_energy",
     "pack_mass",
     "pack_resistance",
     "pack_voltage",
+    "power_at_current",
+    "power_at_terminal_voltage",
     "rated_power_energy",
+    "state_of_charge",
     "strings_for_power",
     "terminal_voltage",
 ]
@@ -208,7 +214,11 @@ def pack_mass(
 
 
 def pack_current(
-    power: ArrayLike, open_circuit_voltage: ArrayLike, resistance: ArrayLike
+    power: ArrayLike,
+    open_circuit_voltage: ArrayLike,
+    resistance: ArrayLike,
+    *,
+    saturate: bool = False,
 ) -> FloatArray:
     r"""Pack current that delivers a terminal power, internal-resistance model.
 
@@ -220,12 +230,16 @@ def pack_current(
         Open-circuit voltage of the pack, > 0. [V]
     resistance : array_like
         Internal resistance of the pack, >= 0 (0 allowed: ideal source). [Ohm]
+    saturate : bool
+        Where no current delivers the power, give the matched-load current
+        (:func:`matched_load_current`, the current of the most power the pack gives) instead
+        of ``nan``: for a check that goes on to judge such a step by its terminal voltage.
 
     Returns
     -------
     numpy.ndarray
         Pack current; negative when charging; ``nan`` where the power exceeds
-        :func:`max_power` (no current delivers it). [A]
+        :func:`max_power` (no current delivers it), unless ``saturate``. [A]
 
     Notes
     -----
@@ -240,14 +254,124 @@ def pack_current(
 
     The second form is used: it has no cancellation at small R P and gives
     :math:`I = P / V_{oc}` at R = 0. Where :math:`V_{oc}^2 < 4 R P` there is no real root.
+    Computed as :math:`(4R) P` and :math:`2P` over the powers, so that a pack's figures (a
+    column over designs) against a power trace cost one product each.
     """
     p = _f(power)
     v = _f(open_circuit_voltage)
-    discriminant = v * v - 4.0 * _f(resistance) * p
+    r = _f(resistance)
+    discriminant = v * v - (4.0 * r) * p
+    if saturate:
+        current = 2.0 * p / (v + np.sqrt(np.maximum(discriminant, 0.0)))
+        beyond = discriminant < 0.0
+        if beyond.any():  # rare: the matched-load current only where it is needed
+            current = np.where(beyond, matched_load_current(v, r), current)
+        return _f(current)
     # at the maximum-power point itself rounding may leave a tiny negative: that is zero
     discriminant = np.where(discriminant >= -1e-12 * v * v, np.maximum(discriminant, 0.0), np.nan)
     root = np.sqrt(discriminant)
     return _f(2.0 * p / (v + root))
+
+
+def matched_load_current(open_circuit_voltage: ArrayLike, resistance: ArrayLike) -> FloatArray:
+    r"""Pack current at the maximum-power point (matched load).
+
+    Parameters
+    ----------
+    open_circuit_voltage : array_like
+        Open-circuit voltage of the pack. [V]
+    resistance : array_like
+        Internal resistance of the pack, >= 0. [Ohm]
+
+    Returns
+    -------
+    numpy.ndarray
+        The current of :func:`max_power`; ``inf`` where the resistance is 0. [A]
+
+    Notes
+    -----
+    :math:`dP/dI = V_{oc} - 2 R I = 0` at
+
+    .. math:: I^* = \frac{V_{oc}}{2 R}
+
+    the most current a power drawn on the operating branch of :func:`pack_current` needs.
+    """
+    v = _f(open_circuit_voltage)
+    r = _f(resistance)
+    return _f(np.where(r > 0.0, v / (2.0 * np.where(r > 0.0, r, 1.0)), np.inf))
+
+
+def power_at_current(
+    current: ArrayLike, open_circuit_voltage: ArrayLike, resistance: ArrayLike
+) -> FloatArray:
+    r"""Terminal power at which the pack current reaches a current: :func:`pack_current` inverted.
+
+    Parameters
+    ----------
+    current : array_like
+        Pack current; positive discharging, negative charging. [A]
+    open_circuit_voltage : array_like
+        Open-circuit voltage of the pack, > 0. [V]
+    resistance : array_like
+        Internal resistance of the pack, >= 0. [Ohm]
+
+    Returns
+    -------
+    numpy.ndarray
+        The terminal power; ``inf`` at and beyond the matched-load current
+        (:func:`matched_load_current`), which no power on the operating branch reaches. [W]
+
+    Notes
+    -----
+    .. math:: P = V_{oc} I - R I^2, \qquad I < V_{oc} / (2R)
+
+    The power rises with the current up to the matched load, so a power above
+    :math:`P(I_{lim})` needs more than :math:`I_{lim}`: a current limit is a limit on the
+    terminal power, and checking it takes no square root. A charging current gives the
+    (negative) power fed back at which the charge current reaches it.
+    """
+    i = _f(current)
+    v = _f(open_circuit_voltage)
+    r = _f(resistance)
+    power = v * i - r * i * i
+    return _f(np.where(2.0 * r * i < v, power, np.inf))
+
+
+def power_at_terminal_voltage(
+    voltage: ArrayLike, open_circuit_voltage: ArrayLike, resistance: ArrayLike
+) -> FloatArray:
+    r"""Terminal power at which the terminal voltage sags to a voltage.
+
+    Parameters
+    ----------
+    voltage : array_like
+        Terminal voltage, below the open-circuit voltage. [V]
+    open_circuit_voltage : array_like
+        Open-circuit voltage of the pack. [V]
+    resistance : array_like
+        Internal resistance of the pack, > 0. [Ohm]
+
+    Returns
+    -------
+    numpy.ndarray
+        The terminal power; where the voltage lies below :math:`V_{oc}/2` (the sag at the
+        maximum-power point, which no deliverable power passes) the maximum power
+        (:func:`max_power`): a power above it cannot be delivered at all. [W]
+
+    Notes
+    -----
+    The current that sags the terminal voltage to V (:func:`terminal_voltage`) is
+    :math:`I = (V_{oc} - V) / R`, so the terminal power there is
+
+    .. math:: P = V I = \frac{V (V_{oc} - V)}{R}, \qquad V \ge V_{oc} / 2
+
+    the same as :func:`power_at_current` at that current, rising with the sag up to
+    :math:`V_{oc}^2 / (4R)` at :math:`V = V_{oc}/2`.
+    """
+    u = _f(voltage)
+    v = _f(open_circuit_voltage)
+    r = _f(resistance)
+    return _f(np.where(2.0 * u >= v, u * (v - u) / r, v * v / (4.0 * r)))
 
 
 def max_power(open_circuit_voltage: ArrayLike, resistance: ArrayLike) -> FloatArray:
@@ -360,6 +484,74 @@ def c_rate(current: ArrayLike, capacity: ArrayLike) -> FloatArray:
        lasts 1 hour at 2 A (1C).
     """
     return _f(_f(current) * HOUR / _f(capacity))
+
+
+def cell_current(pack_current: ArrayLike, parallel: ArrayLike) -> FloatArray:
+    r"""Current of each cell of a pack with N cells (strings) in parallel.
+
+    Parameters
+    ----------
+    pack_current : array_like
+        Pack current, either sign. [A]
+    parallel : array_like
+        Cells in parallel, N. [-]
+
+    Returns
+    -------
+    numpy.ndarray
+        Cell current. [A]
+
+    Notes
+    -----
+    Identical strings share the current equally: :math:`I_{cell} = I / N`.
+    """
+    return _f(_f(pack_current) / _f(parallel))
+
+
+def pack_current_of_cells(cell_current: ArrayLike, parallel: ArrayLike) -> FloatArray:
+    r"""Pack current at which each of N parallel cells carries a current (a cell's limit).
+
+    Parameters
+    ----------
+    cell_current : array_like
+        Current of one cell. [A]
+    parallel : array_like
+        Cells in parallel, N. [-]
+
+    Returns
+    -------
+    numpy.ndarray
+        Pack current. [A]
+
+    Notes
+    -----
+    The inverse of :func:`cell_current`: :math:`I = N\,I_{cell}`.
+    """
+    return _f(_f(cell_current) * _f(parallel))
+
+
+def state_of_charge(soc_start: ArrayLike, charge: ArrayLike, capacity: ArrayLike) -> FloatArray:
+    r"""State of charge after a charge has been drawn (coulomb counting).
+
+    Parameters
+    ----------
+    soc_start : array_like
+        State of charge before. [-]
+    charge : array_like
+        Charge drawn since, the integral of the current; negative when charged. [C]
+    capacity : array_like
+        Capacity of the same cell or pack. [C]
+
+    Returns
+    -------
+    numpy.ndarray
+        State of charge; not clipped (below 0 the charge was more than the cell held). [-]
+
+    Notes
+    -----
+    .. math:: s = s_0 - \frac{1}{Q} \int I\,dt
+    """
+    return _f(_f(soc_start) - _f(charge) / _f(capacity))
 
 
 # --- energy demand --------------------------------------------------------------------------

@@ -1,7 +1,13 @@
-r"""Drive-cycle arithmetic: steps of a speed trace, and table look-ups for batches of designs.
+r"""Drive-cycle arithmetic: steps of a speed trace, table look-ups for batches of designs, and
+averages over time.
 
 Pure functions over numpy arrays, SI units. A batch is an array of shape (designs, steps);
 per-design quantities have shape (designs,) and broadcast as ``x[:, None]``.
+
+The look-ups read tables sampled on one uniform grid (a catalogue's curves resampled for a
+batch, :mod:`evcalc.catalogue.arrays`): row k of a table belongs to motor or cell k, and a
+design reads its row with a gather, so that designs with different motors run in one array
+operation.
 
 Step arithmetic follows NREL's FASTSim and ADVISOR: for the step from :math:`t_{i-1}` to
 :math:`t_i`, the acceleration is :math:`(v_i - v_{i-1}) / \Delta t`, the speed the mean
@@ -29,8 +35,11 @@ __all__ = [
     "Steps",
     "run_time",
     "steps",
+    "time_rms",
     "uniform_bilinear",
     "uniform_interp",
+    "uniform_lookup",
+    "uniform_slopes",
 ]
 
 
@@ -130,6 +139,66 @@ def uniform_interp(table: ArrayLike, row: ArrayLike, x: ArrayLike) -> Array:
     return f64(low + s * (flat.take(base + 1) - low))
 
 
+def uniform_slopes(table: ArrayLike) -> Array:
+    r"""The rise of each row of a table on a uniform grid over each grid interval.
+
+    Parameters
+    ----------
+    table : array_like
+        Shape (rows, n): row k holds a function's values at the grid points j = 0 .. n-1.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (rows, n): :math:`T_{k,j+1} - T_{k,j}`, and 0 at the last point (j = n-1), so
+        that :func:`uniform_lookup` reading exactly at the end of the grid, or beyond it,
+        stays in the row.
+    """
+    values = f64(table)
+    slope = np.zeros_like(values)
+    slope[:, :-1] = np.diff(values, axis=1)
+    return slope
+
+
+def uniform_lookup(
+    table: ArrayLike, slopes: ArrayLike, row: ArrayLike, position: ArrayLike
+) -> Array:
+    r"""Linear interpolation in rows of a table on a uniform grid, at positions in grid steps.
+
+    Parameters
+    ----------
+    table : array_like
+        Shape (rows, n): row k holds a function's values at the grid points j = 0 .. n-1.
+    slopes : array_like
+        Shape (rows, n): the rise over each interval, :func:`uniform_slopes` of ``table``.
+    row : array_like
+        Integer row of each design, shape (designs,).
+    position : array_like
+        Where to read, in grid steps from the first point, >= 0, shape (designs, steps);
+        beyond the last point (n - 1) the value there. [-]
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (designs, steps): :math:`T_{k,j} + s\,(T_{k,j+1} - T_{k,j})` with
+        :math:`p = \min(\text{position}, n-1)`, :math:`j = \lfloor p \rfloor`,
+        :math:`s = p - j`.
+
+    Notes
+    -----
+    Two gathers, a multiply and an add per point: the rises are computed once per table
+    (:func:`uniform_slopes`), not at every reading, and the caller folds the scale from its
+    variable to grid steps into a per-design factor (one multiplication of the trace).
+    """
+    values = np.asarray(table, dtype=np.float64)
+    n = values.shape[-1]
+    p = np.minimum(position, n - 1)
+    j = p.astype(np.intp)
+    index = j + (np.asarray(row, dtype=np.intp) * n)[:, None]
+    rise = np.asarray(slopes, dtype=np.float64).ravel().take(index)
+    return f64(values.ravel().take(index) + (p - j) * rise)
+
+
 def uniform_bilinear(table: ArrayLike, row: ArrayLike, x: ArrayLike, y: ArrayLike) -> Array:
     r"""Bilinear interpolation in tables sampled on a uniform grid over [0, 1] x [0, 1].
 
@@ -193,3 +262,34 @@ def run_time(mask: NDArray[np.bool_], dt: ArrayLike) -> Array:
     # the running total at the last False step before each step, carried forward
     reset = np.maximum.accumulate(np.where(mask, 0.0, total), axis=-1)
     return f64(np.where(mask, total - reset, 0.0))
+
+
+def time_rms(values: ArrayLike, dt: ArrayLike) -> Array:
+    r"""Root mean square over time, along the last axis, of a quantity held over each step.
+
+    Parameters
+    ----------
+    values : array_like
+        Shape (..., steps): the value over each step (a motor torque, a pack current).
+    dt : array_like
+        Step durations, shape (steps,). [s]
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (...): :math:`\sqrt{\sum_i x_i^2 \Delta t_i / \sum_i \Delta t_i}`, 0 when the
+        steps last no time. [unit of ``values``]
+
+    Notes
+    -----
+    The RMS torque of a duty cycle is what a motor's continuous rating is judged against
+    (its copper losses go as the torque squared), and a resistance R carrying a current of
+    RMS :math:`I_{rms}` for a time T dissipates :math:`I_{rms}^2 R T`.
+    """
+    x = np.asarray(values, dtype=np.float64)
+    step = np.asarray(dt, dtype=np.float64)
+    duration = float(step.sum())
+    square = (x * x) @ step
+    if duration <= 0.0:
+        return f64(np.zeros_like(square))
+    return f64(np.sqrt(square / duration))

@@ -15,6 +15,19 @@ from numpy.typing import ArrayLike
 from evcalc.physics._array import Array, f64
 
 
+def wheel_torque(force: ArrayLike, wheel_radius: ArrayLike) -> Array:
+    """Torque at the wheels for a tractive force at the tyre contacts, T_w = F r. [N m]
+
+    Parameters
+    ----------
+    force : array_like
+        Total tractive force, positive when driving. [N]
+    wheel_radius : array_like
+        Rolling radius. [m]
+    """
+    return f64(f64(force) * f64(wheel_radius))
+
+
 def wheel_speed(speed: ArrayLike, wheel_radius: ArrayLike) -> Array:
     """Wheel angular speed from vehicle speed, w = v / r (rolling without slip). [rad/s]
 
@@ -42,7 +55,12 @@ def motor_speed(wheel_speed: ArrayLike, gear_ratio: ArrayLike) -> Array:
 
 
 def motor_torque(
-    wheel_torque: ArrayLike, gear_ratio: ArrayLike, efficiency: ArrayLike, motor_count: int = 1
+    wheel_torque: ArrayLike,
+    gear_ratio: ArrayLike,
+    efficiency: ArrayLike,
+    motor_count: ArrayLike = 1,
+    *,
+    driving: bool | None = None,
 ) -> Array:
     """Torque of each motor for a total wheel torque, with drivetrain losses. [N m]
 
@@ -54,18 +72,26 @@ def motor_torque(
         Motor speed over wheel speed. [-]
     efficiency : array_like
         Drivetrain (gearbox and final drive) efficiency. [-]
-    motor_count : int
+    motor_count : array_like
         Identical motors sharing the load. [-]
+    driving : bool or None
+        The direction the power flows through the drivetrain: None from the sign of each
+        torque; True (motors to wheels) or False (wheels to motors) for every element, for a
+        caller that splits the two directions itself.
 
     Notes
     -----
     Driving, the motors supply T_w / (i eta); braking through the motors (T_w < 0) the
-    drivetrain loses in the other direction, so the motors take T_w eta / i.
+    drivetrain loses in the other direction, so the motors take T_w eta / i. Computed as
+    T_w times a per-drivetrain factor, so a batch of drivetrains (a column) over a torque
+    trace (a row) costs one product.
     """
     t = f64(wheel_torque)
     eta = f64(efficiency)
-    i = f64(gear_ratio)
-    return f64(np.where(t >= 0.0, t / eta, t * eta) / (i * motor_count))
+    shared = f64(gear_ratio) * f64(motor_count)
+    if driving is None:
+        return f64(np.where(t >= 0.0, t * (1.0 / (eta * shared)), t * (eta / shared)))
+    return f64(t * (1.0 / (eta * shared) if driving else eta / shared))
 
 
 def wheel_force(
@@ -104,6 +130,27 @@ def wheel_force(
     i = f64(gear_ratio)
     eta = f64(efficiency)
     return f64(np.where(t >= 0.0, t * i * eta, t * i / eta) * motor_count / f64(wheel_radius))
+
+
+def wheel_power(motor_power: ArrayLike, efficiency: ArrayLike) -> Array:
+    """Power at the wheels for a total mechanical power at the motor shafts. [W]
+
+    Parameters
+    ----------
+    motor_power : array_like
+        Power at the motor shafts, positive when driving; or the energy of a flow in one
+        direction (the drivetrain's loss is a share of it either way). [W]
+    efficiency : array_like
+        Drivetrain efficiency. [-]
+
+    Notes
+    -----
+    The inverse of :func:`motor_power`: driving, P_w = P_m eta; braking through the motors
+    (P_m < 0), P_w = P_m / eta, the wheels giving up more than the motors receive.
+    """
+    p = f64(motor_power)
+    eta = f64(efficiency)
+    return f64(np.where(p >= 0.0, p * eta, p / eta))
 
 
 def motor_power(wheel_power: ArrayLike, efficiency: ArrayLike) -> Array:

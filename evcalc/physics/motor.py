@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from evcalc.physics._array import f64 as _f
+from evcalc.physics.cycle import uniform_bilinear, uniform_lookup
 
 FloatArray = NDArray[np.float64]
 
@@ -37,9 +38,14 @@ __all__ = [
     "dc_voltage",
     "efficiency_from_map",
     "efficiency_from_power_fraction",
+    "efficiency_from_power_grid",
+    "efficiency_from_uniform_map",
     "electrical_power",
     "envelope_torque",
     "fit_dc_motor",
+    "grid_torque",
+    "part_load_efficiency",
+    "shaft_power",
 ]
 
 
@@ -186,6 +192,44 @@ def curve_torque(speed: ArrayLike, curve_speed: ArrayLike, curve_torque: ArrayLi
     return _f(np.interp(np.abs(_f(speed)), xs, ys, right=0.0))
 
 
+def grid_torque(
+    speed: ArrayLike, max_speed: ArrayLike, table: ArrayLike, slopes: ArrayLike, row: ArrayLike
+) -> FloatArray:
+    r"""Torque available at motor speeds from envelopes sampled on a uniform speed grid.
+
+    Parameters
+    ----------
+    speed : array_like
+        Motor shaft speed, >= 0, shape (designs, steps). [rad/s]
+    max_speed : array_like
+        Each table row's motor's maximum speed, shape (rows,). [rad/s]
+    table : array_like
+        Shape (rows, n): row k is motor k's envelope (peak or continuous) at
+        :math:`\omega_j = j\,\omega_{max,k} / (n-1)` (:mod:`evcalc.catalogue.arrays`). [N m]
+    slopes : array_like
+        :func:`evcalc.physics.cycle.uniform_slopes` of ``table``. [N m]
+    row : array_like
+        Each design's motor row, shape (designs,).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (designs, steps): the envelope interpolated linearly between grid speeds; above
+        the maximum speed the value there (the caller judges a speed beyond it, with its own
+        tolerance). [N m]
+
+    Notes
+    -----
+    The envelope is :func:`envelope_torque` or :func:`curve_torque` (the catalogue entry's),
+    read at the grid position :math:`\omega\,(n-1) / \omega_{max}`
+    (:func:`evcalc.physics.cycle.uniform_lookup`).
+    """
+    k = np.asarray(row, dtype=np.intp)
+    n = np.shape(table)[-1]
+    per_step = ((n - 1) / _f(max_speed))[k][:, None]
+    return uniform_lookup(table, slopes, k, _f(speed) * per_step)
+
+
 # --- efficiency -----------------------------------------------------------------------------
 
 
@@ -287,6 +331,122 @@ def efficiency_from_map(
         + (1.0 - s) * u * eta[i, j + 1]
         + s * u * eta[i + 1, j + 1]
     )
+
+
+def efficiency_from_power_grid(
+    power: ArrayLike,
+    peak_power: ArrayLike,
+    table: ArrayLike,
+    slopes: ArrayLike,
+    row: ArrayLike,
+    motor_count: ArrayLike = 1,
+) -> FloatArray:
+    r"""Motor efficiency from tables over the power fraction sampled on a uniform grid.
+
+    Parameters
+    ----------
+    power : array_like
+        Mechanical shaft power of ``motor_count`` identical motors together, shape
+        (designs, steps); its magnitude is used (the same table serves regeneration). [W]
+    peak_power : array_like
+        Each table row's motor's peak power (of one motor), shape (rows,). [W]
+    table : array_like
+        Shape (rows, n): row k is motor k's efficiency at :math:`|P| / P_{peak} = j / (n-1)`
+        (:mod:`evcalc.catalogue.arrays`). [-]
+    slopes : array_like
+        :func:`evcalc.physics.cycle.uniform_slopes` of ``table``. [-]
+    row : array_like
+        Each design's motor row, shape (designs,).
+    motor_count : array_like
+        Motors sharing ``power`` equally, per design (a column (designs, 1)) or one for all.
+        [-]
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (designs, steps): efficiency, interpolated linearly, held at the last value
+        above peak power. [-]
+
+    Notes
+    -----
+    .. math:: \eta = T_k\left(\frac{|P| / n}{P_{peak}}\right)
+
+    :func:`efficiency_from_power_fraction` (or :func:`part_load_efficiency`, a model that
+    depends on the power alone) resampled on the grid; read at the grid position
+    :math:`|P|\,(n-1) / P_{peak}` (:func:`evcalc.physics.cycle.uniform_lookup`).
+    """
+    k = np.asarray(row, dtype=np.intp)
+    n = np.shape(table)[-1]
+    per_watt = ((n - 1) / _f(peak_power))[k][:, None] / _f(motor_count)
+    return uniform_lookup(table, slopes, k, np.abs(_f(power)) * per_watt)
+
+
+def efficiency_from_uniform_map(
+    speed: ArrayLike,
+    torque: ArrayLike,
+    max_speed: ArrayLike,
+    peak_torque: ArrayLike,
+    table: ArrayLike,
+    row: ArrayLike,
+) -> FloatArray:
+    r"""Motor efficiency from maps over (speed, torque) sampled on a uniform grid.
+
+    Parameters
+    ----------
+    speed : array_like
+        Motor shaft speed, shape (designs, steps); its magnitude is used. [rad/s]
+    torque : array_like
+        Motor shaft torque, same shape; its magnitude is used (the map also serves
+        regeneration). [N m]
+    max_speed, peak_torque : array_like
+        Each table row's motor's maximum speed and peak torque, shape (rows,). [rad/s], [N m]
+    table : array_like
+        Shape (rows, n, m): ``table[k, i, j]`` is motor k's efficiency at
+        :math:`\omega = \omega_{max} i / (n-1)`, :math:`T = T_{peak} j / (m-1)`
+        (:mod:`evcalc.catalogue.arrays`). [-]
+    row : array_like
+        Each design's motor row, shape (designs,).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (designs, steps): efficiency, bilinear between grid points, clipped to the
+        grid at its edges. [-]
+
+    Notes
+    -----
+    :func:`efficiency_from_map` resampled on the grid, read at
+    :math:`(|\omega| / \omega_{max}, |T| / T_{peak})`
+    (:func:`evcalc.physics.cycle.uniform_bilinear`).
+    """
+    k = np.asarray(row, dtype=np.intp)
+    w = np.abs(_f(speed)) * (1.0 / _f(max_speed))[k][:, None]
+    t = np.abs(_f(torque)) * (1.0 / _f(peak_torque))[k][:, None]
+    return uniform_bilinear(table, k, w, t)
+
+
+def shaft_power(torque: ArrayLike, speed: ArrayLike, motor_count: ArrayLike = 1) -> FloatArray:
+    r"""Mechanical power at the shafts of identical motors at one operating point.
+
+    Parameters
+    ----------
+    torque : array_like
+        Torque of each motor; positive motoring, negative generating. [N m]
+    speed : array_like
+        Shaft speed. [rad/s]
+    motor_count : array_like
+        Motors at that torque and speed. [-]
+
+    Returns
+    -------
+    numpy.ndarray
+        Their shaft power together; positive motoring, negative generating. [W]
+
+    Notes
+    -----
+    .. math:: P_m = n\,T\,\omega
+    """
+    return _f(_f(torque) * _f(speed) * _f(motor_count))
 
 
 def electrical_power(mechanical_power: ArrayLike, efficiency: ArrayLike) -> FloatArray:

@@ -43,6 +43,7 @@ FloatArray = NDArray[np.float64]
 __all__ = [
     "OCV_CURVES",
     "charge_energy",
+    "ocv_from_grid",
     "ocv_shape",
     "open_circuit_voltage",
     "soc_at_voltage",
@@ -216,6 +217,40 @@ def open_circuit_voltage(
     """
     grid, volt = _curve(soc_grid, voltage_grid)
     return _f(np.interp(_f(soc), grid, volt))
+
+
+def ocv_from_grid(soc: ArrayLike, table: ArrayLike, row: ArrayLike) -> FloatArray:
+    r"""Open-circuit voltage at states of charge from curves sampled on a fine uniform grid.
+
+    Parameters
+    ----------
+    soc : array_like
+        State of charge, shape (designs,) or (designs, steps); clipped to [0, 1]. [-]
+    table : array_like
+        Shape (rows, n): row k is cell k's open-circuit voltage at SOC j / (n - 1)
+        (:func:`open_circuit_voltage` resampled, :mod:`evcalc.catalogue.arrays`). [V]
+    row : array_like
+        Each design's cell row, shape (designs,).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shaped like ``soc``: the voltage at the nearest grid point. [V]
+
+    Notes
+    -----
+    :math:`U(s) \approx U_k(j / (n-1))` with :math:`j = \lfloor s (n-1) + 1/2 \rfloor`: one
+    gather per reading. On the catalogue's grid of 1001 points the nearest point is at most
+    half a step, 0.05 % of state of charge, away.
+    """
+    values = np.asarray(table, dtype=np.float64)
+    n = values.shape[-1]
+    s = np.asarray(soc, dtype=np.float64)
+    k = np.asarray(row, dtype=np.intp)
+    j = (np.minimum(np.maximum(s, 0.0), 1.0) * (n - 1) + 0.5).astype(np.intp)
+    if s.ndim == 1:
+        return _f(values[k, j])
+    return _f(values.ravel().take(j + (k * n)[:, None]))
 
 
 def soc_at_voltage(voltage: ArrayLike, soc_grid: ArrayLike, voltage_grid: ArrayLike) -> FloatArray:

@@ -18,6 +18,7 @@ References
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -56,7 +57,42 @@ def slope_angle(slope: ArrayLike) -> Array:
     return f64(np.arctan(f64(slope)))
 
 
-def rolling_coefficient(speed: ArrayLike, f0: ArrayLike, reference_speed: float | None) -> Array:
+def _constant_rolling(reference_speed: ArrayLike) -> bool:
+    """Whether a reference speed means a constant rolling coefficient (infinity)."""
+    if isinstance(reference_speed, float | int):
+        return math.isinf(reference_speed)
+    return np.ndim(reference_speed) == 0 and math.isinf(float(f64(reference_speed)))
+
+
+def rolling_speed_factor(speed: ArrayLike, reference_speed: ArrayLike | None) -> Array:
+    """How the rolling-resistance coefficient grows with speed, f(v) / f0.
+
+    Parameters
+    ----------
+    speed : array_like
+        Vehicle speed. [m/s]
+    reference_speed : array_like or None
+        v_ref of the speed-dependent model; None or infinity for a constant coefficient. [m/s]
+
+    Returns
+    -------
+    numpy.ndarray
+        1 + (v / v_ref)^2, or 1 (shaped like ``speed``). [-]
+
+    Notes
+    -----
+    The paper [2] uses f = f0 (1 + v^2 / 1500) with v in m/s, i.e. v_ref = sqrt(1500 m^2/s^2)
+    = 38.73 m/s.
+    """
+    v = f64(speed)
+    if reference_speed is None or _constant_rolling(reference_speed):
+        return f64(np.ones_like(v))
+    return f64(1.0 + (v / f64(reference_speed)) ** 2)
+
+
+def rolling_coefficient(
+    speed: ArrayLike, f0: ArrayLike, reference_speed: ArrayLike | None
+) -> Array:
     """Rolling-resistance coefficient, constant or speed-dependent.
 
     Parameters
@@ -65,24 +101,19 @@ def rolling_coefficient(speed: ArrayLike, f0: ArrayLike, reference_speed: float 
         Vehicle speed. [m/s]
     f0 : array_like
         Rolling-resistance coefficient at low speed. [-]
-    reference_speed : float or None
-        v_ref of the speed-dependent model; None for a constant coefficient. [m/s]
+    reference_speed : array_like or None
+        v_ref of the speed-dependent model; None or infinity for a constant coefficient. [m/s]
 
     Returns
     -------
     ndarray
-        f = f0 (1 + (v / v_ref)^2), or f0. [-]
+        f = f0 (1 + (v / v_ref)^2), or f0, broadcast over ``speed`` and ``f0``. [-]
 
     Notes
     -----
-    The paper [2] uses f = f0 (1 + v^2 / 1500) with v in m/s, i.e. v_ref = sqrt(1500 m^2/s^2)
-    = 38.73 m/s.
+    See :func:`rolling_speed_factor` (paper [2], section III.B).
     """
-    v = f64(speed)
-    f = np.asarray(f0, dtype=float)
-    if reference_speed is None:
-        return np.broadcast_to(f, np.broadcast_shapes(v.shape, f.shape)).astype(float)
-    return f64(f * (1.0 + (v / reference_speed) ** 2))
+    return f64(f64(f0) * rolling_speed_factor(speed, reference_speed))
 
 
 def rolling_force(
@@ -91,8 +122,9 @@ def rolling_force(
     f0: ArrayLike,
     *,
     angle: ArrayLike = 0.0,
-    reference_speed: float | None = None,
-    gravity: float = STANDARD_GRAVITY,
+    cos_angle: ArrayLike | None = None,
+    reference_speed: ArrayLike | None = None,
+    gravity: ArrayLike = STANDARD_GRAVITY,
 ) -> Array:
     """Rolling resistance, f(v) m g cos(theta).
 
@@ -106,21 +138,39 @@ def rolling_force(
         Rolling-resistance coefficient. [-]
     angle : array_like
         Road angle, uphill positive. [rad]
-    reference_speed : float or None
-        Speed of the speed-dependent model, see :func:`rolling_coefficient`. [m/s]
-    gravity : float
+    cos_angle : array_like, optional
+        cos(theta), in place of ``angle`` when the caller has it already (the steps of a drive
+        cycle carry it, :class:`evcalc.physics.cycle.Steps`). [-]
+    reference_speed : array_like or None
+        Speed of the speed-dependent model, see :func:`rolling_speed_factor`. [m/s]
+    gravity : array_like
         Gravitational acceleration. [m/s^2]
 
     Returns
     -------
     ndarray
         Rolling-resistance force, opposing forward motion. [N]
+
+    Notes
+    -----
+    F_r = f0 (1 + (v / v_ref)^2) m g cos(theta) (lecture [1]; paper [2] eq. 2). Computed as
+    (m g f0) x (cos(theta) (1 + (v / v_ref)^2)): per-vehicle figures times per-step ones, so
+    a batch of vehicles (a column) over a speed trace (a row) costs one product of the two.
     """
-    f = rolling_coefficient(speed, f0, reference_speed)
-    return f64(f * f64(mass) * gravity * np.cos(f64(angle)))
+    cos = np.cos(f64(angle)) if cos_angle is None else f64(cos_angle)
+    weight = f64(mass) * f64(gravity) * f64(f0)
+    if reference_speed is None or _constant_rolling(reference_speed):
+        return f64(weight * cos)
+    return f64(weight * (cos * rolling_speed_factor(speed, reference_speed)))
 
 
-def grade_force(mass: ArrayLike, angle: ArrayLike, gravity: float = STANDARD_GRAVITY) -> Array:
+def grade_force(
+    mass: ArrayLike,
+    angle: ArrayLike = 0.0,
+    gravity: ArrayLike = STANDARD_GRAVITY,
+    *,
+    sin_angle: ArrayLike | None = None,
+) -> Array:
     """Component of weight along the road, m g sin(theta).
 
     Parameters
@@ -129,15 +179,75 @@ def grade_force(mass: ArrayLike, angle: ArrayLike, gravity: float = STANDARD_GRA
         Vehicle mass. [kg]
     angle : array_like
         Road angle, uphill positive. [rad]
-    gravity : float
+    gravity : array_like
         Gravitational acceleration. [m/s^2]
+    sin_angle : array_like, optional
+        sin(theta), in place of ``angle`` when the caller has it already (the steps of a drive
+        cycle carry it, :class:`evcalc.physics.cycle.Steps`). [-]
 
     Returns
     -------
     ndarray
         Grade force, positive when it resists forward motion (uphill). [N]
+
+    Notes
+    -----
+    F_g = m g sin(theta) (lecture [1], "Power requirements"; paper [2] eq. 2).
     """
-    return f64(f64(mass) * gravity * np.sin(f64(angle)))
+    sin = np.sin(f64(angle)) if sin_angle is None else f64(sin_angle)
+    return f64(f64(mass) * f64(gravity) * sin)
+
+
+def inertia_force(effective_mass: ArrayLike, acceleration: ArrayLike) -> Array:
+    """Force that accelerates the vehicle with its rotating parts, m_eff a.
+
+    Parameters
+    ----------
+    effective_mass : array_like
+        Mass as the inertia force sees it, see :func:`effective_mass`. [kg]
+    acceleration : array_like
+        Vehicle acceleration, negative when slowing. [m/s^2]
+
+    Returns
+    -------
+    ndarray
+        Inertia force, positive when accelerating. [N]
+
+    Notes
+    -----
+    F_i = m_eff a (lecture [1], "Power requirements"; Gillespie [3], chapter 2, for the
+    rotating parts in m_eff).
+    """
+    return f64(f64(effective_mass) * f64(acceleration))
+
+
+def drag_force(speed: ArrayLike, drag_constant: ArrayLike, wind_speed: ArrayLike = 0.0) -> Array:
+    """Aerodynamic drag from the lumped constant k = 1/2 rho Cd A, k (v + v_wind) |v + v_wind|.
+
+    Parameters
+    ----------
+    speed : array_like
+        Vehicle speed over ground. [m/s]
+    drag_constant : array_like
+        k = 1/2 rho Cd A. [kg/m]
+    wind_speed : array_like
+        Head wind positive, tail wind negative. [m/s]
+
+    Returns
+    -------
+    ndarray
+        Drag force, positive when it resists forward motion. [N]
+
+    Notes
+    -----
+    Paper [2] eq. 3, Z_d = 1/2 C_d rho F u^2 with u the air speed; the sign follows the air
+    speed, so a tail wind faster than the vehicle pushes it (the paper writes sign(u_w)).
+    Computed as k x ((v + v_w) |v + v_w|), per-vehicle figure times per-step one.
+    """
+    air = f64(speed)
+    if not (isinstance(wind_speed, float | int) and wind_speed == 0):  # still air: v |v|
+        air = air + f64(wind_speed)
+    return f64(f64(drag_constant) * (air * np.abs(air)))
 
 
 def aero_force(
@@ -169,16 +279,14 @@ def aero_force(
 
     Notes
     -----
-    The sign follows the air speed, so a tail wind faster than the vehicle pushes it
-    (paper [2] eq. 3 writes the same with sign(u_w)).
+    :func:`drag_force` with k = 1/2 rho Cd A (paper [2] eq. 3).
     """
-    air = f64(speed) + f64(wind_speed)
-    k = 0.5 * f64(air_density) * f64(drag_coefficient)
-    return f64(k * f64(frontal_area) * air * np.abs(air))
+    k = 0.5 * f64(air_density) * f64(drag_coefficient) * f64(frontal_area)
+    return drag_force(speed, k, wind_speed)
 
 
 def rotor_equivalent_mass(
-    inertia: ArrayLike, gear_ratio: ArrayLike, wheel_radius: ArrayLike, count: int = 1
+    inertia: ArrayLike, gear_ratio: ArrayLike, wheel_radius: ArrayLike, count: ArrayLike = 1
 ) -> Array:
     """Translating mass equivalent to the motor rotors' inertia, seen at the wheels. [kg]
 
@@ -190,7 +298,7 @@ def rotor_equivalent_mass(
         Motor speed over wheel speed. [-]
     wheel_radius : array_like
         Rolling radius. [m]
-    count : int
+    count : array_like
         Number of motors with that rotor. [-]
 
     Returns
@@ -203,7 +311,7 @@ def rotor_equivalent_mass(
     A rotor spins at w_m = i v / r, so its kinetic energy 1/2 J w_m^2 equals that of a mass
     J i^2 / r^2 moving at v (the rotating-mass term of the road load's inertia force).
     """
-    return f64(count * f64(inertia) * f64(gear_ratio) ** 2 / f64(wheel_radius) ** 2)
+    return f64(f64(count) * f64(inertia) * f64(gear_ratio) ** 2 / f64(wheel_radius) ** 2)
 
 
 def effective_mass(
@@ -215,7 +323,7 @@ def effective_mass(
     wheel_radius: ArrayLike = 1.0,
     rotor_inertia: ArrayLike = 0.0,
     gear_ratio: ArrayLike = 0.0,
-    motor_count: int = 0,
+    motor_count: ArrayLike = 0,
 ) -> Array:
     """Mass as the inertia force sees it, translating plus rotating parts.
 
@@ -235,7 +343,7 @@ def effective_mass(
         Moment of inertia of one motor's rotor. [kg m^2]
     gear_ratio : array_like
         Motor speed over wheel speed. [-]
-    motor_count : int
+    motor_count : array_like
         Number of motors with ``rotor_inertia``. [-]
 
     Returns
@@ -252,7 +360,10 @@ def effective_mass(
 
 
 class RoadLoad(NamedTuple):
-    """Road-load force and its parts. [N]"""
+    """Road-load force and its parts. [N]
+
+    Each part has the shape of its own arguments broadcast together (a vehicle's figure given
+    as a float times a speed trace stays one trace long), the total the shape of them all."""
 
     total: Array
     inertia: Array
@@ -269,12 +380,15 @@ def road_load(
     acceleration: ArrayLike = 0.0,
     angle: ArrayLike = 0.0,
     f0: ArrayLike,
-    reference_speed: float | None = None,
-    air_density: ArrayLike,
-    drag_coefficient: ArrayLike,
-    frontal_area: ArrayLike,
+    reference_speed: ArrayLike | None = None,
+    air_density: ArrayLike | None = None,
+    drag_coefficient: ArrayLike | None = None,
+    frontal_area: ArrayLike | None = None,
     wind_speed: ArrayLike = 0.0,
-    gravity: float = STANDARD_GRAVITY,
+    gravity: ArrayLike = STANDARD_GRAVITY,
+    sin_angle: ArrayLike | None = None,
+    cos_angle: ArrayLike | None = None,
+    drag_constant: ArrayLike | None = None,
 ) -> RoadLoad:
     """Tractive force at the wheels for a speed, acceleration and road angle.
 
@@ -292,31 +406,57 @@ def road_load(
         Road angle, uphill positive. [rad]
     f0 : array_like
         Rolling-resistance coefficient. [-]
-    reference_speed : float or None
-        Speed of the speed-dependent rolling model. [m/s]
+    reference_speed : array_like or None
+        Speed of the speed-dependent rolling model; None or infinity for none. [m/s]
     air_density, drag_coefficient, frontal_area, wind_speed : array_like
         See :func:`aero_force`. [kg/m^3], [-], [m^2], [m/s]
-    gravity : float
+    gravity : array_like
         Gravitational acceleration. [m/s^2]
+    sin_angle, cos_angle : array_like, optional
+        sin(theta) and cos(theta), both, in place of ``angle`` when the caller has them (the
+        steps of a drive cycle carry them). [-]
+    drag_constant : array_like, optional
+        1/2 rho Cd A, in place of ``air_density``, ``drag_coefficient`` and
+        ``frontal_area``. [kg/m]
 
     Returns
     -------
     RoadLoad
         total = inertia + grade + rolling + aero. [N]
 
+    Raises
+    ------
+    TypeError
+        When only one of ``sin_angle`` and ``cos_angle`` is given, or neither the drag
+        constant nor all three of its factors.
+
     Notes
     -----
     F = m_eff a + m g sin(theta) + f(v) m g cos(theta) + 1/2 rho Cd A (v + v_wind)^2
-    (lecture [1] "Power requirements"; paper [2] eqs. 2-3).
+    (lecture [1] "Power requirements"; paper [2] eqs. 2-3): :func:`inertia_force`,
+    :func:`grade_force`, :func:`rolling_force` and :func:`drag_force`.
     """
-    inertia = f64(effective_mass) * f64(acceleration)
-    grade = grade_force(mass, angle, gravity)
+    if (sin_angle is None) != (cos_angle is None):
+        raise TypeError("road_load takes sin_angle and cos_angle together, or angle")
+    if drag_constant is None:
+        if air_density is None or drag_coefficient is None or frontal_area is None:
+            raise TypeError(
+                "road_load needs drag_constant, or air_density, drag_coefficient and frontal_area"
+            )
+        drag_constant = 0.5 * f64(air_density) * f64(drag_coefficient) * f64(frontal_area)
+    inertia = inertia_force(effective_mass, acceleration)
+    grade = grade_force(mass, angle, gravity, sin_angle=sin_angle)
     rolling = rolling_force(
-        mass, speed, f0, angle=angle, reference_speed=reference_speed, gravity=gravity
+        mass,
+        speed,
+        f0,
+        angle=angle,
+        cos_angle=cos_angle,
+        reference_speed=reference_speed,
+        gravity=gravity,
     )
-    aero = aero_force(speed, air_density, drag_coefficient, frontal_area, wind_speed)
-    inertia, grade, rolling, aero = np.broadcast_arrays(inertia, grade, rolling, aero)
-    return RoadLoad(inertia + grade + rolling + aero, inertia, grade, rolling, aero)
+    aero = drag_force(speed, drag_constant, wind_speed)
+    return RoadLoad(f64(inertia + grade + rolling + aero), inertia, grade, rolling, aero)
 
 
 def acceleration_time(

@@ -12,15 +12,21 @@ from hypothesis import strategies as st
 
 from evcalc.physics.battery import (
     c_rate,
+    cell_current,
     heat_power,
+    matched_load_current,
     max_power,
     pack_capacity,
     pack_current,
+    pack_current_of_cells,
     pack_energy,
     pack_mass,
     pack_resistance,
     pack_voltage,
+    power_at_current,
+    power_at_terminal_voltage,
     rated_power_energy,
+    state_of_charge,
     terminal_voltage,
 )
 from evcalc.units import AMPERE_HOUR, KMH, WATT_HOUR
@@ -263,3 +269,69 @@ def test_strings_for_power_is_the_fewest_that_keep_cells_within_their_limit(
     if n > 1:
         fewer = cell_current(n - 1)
         assert not fewer <= limit * (1 - 1e-6)  # NaN (no solution) compares False too
+
+
+# --- the cycle check's forms: saturating current, limits as powers, coulomb counting ------
+
+
+def test_saturated_pack_current_is_the_matched_load_current_beyond_max_power() -> None:
+    # 48 V behind 0.05 Ohm gives at most 11,520 W at 480 A; asked more, the pack gives its
+    # matched-load current instead of no answer, and below that it is the usual root
+    v, r = 48.0, 0.05
+    assert float(matched_load_current(v, r)) == pytest.approx(480.0, rel=1e-12)
+    p_max = float(max_power(v, r))
+    powers = np.array([-5e3, 0.0, 5e3, p_max, 1.5 * p_max])
+    saturated = pack_current(powers, v, r, saturate=True)
+    assert saturated[:3] == pytest.approx(pack_current(powers[:3], v, r), rel=1e-15)
+    assert saturated[3:] == pytest.approx([480.0, 480.0], rel=1e-9)
+    assert float(matched_load_current(v, 0.0)) == float("inf")  # an ideal source
+
+
+def test_power_at_current_by_hand_and_beyond_the_matched_load() -> None:
+    # 400 V behind 0.1 Ohm at 267.949 A delivers the 100 kW of test_pack_current_by_hand;
+    # charging at 24.846 A takes the 10 kW of test_pack_current_charging
+    assert float(power_at_current(267.949192, 400.0, 0.1)) == pytest.approx(100e3, rel=1e-8)
+    assert float(power_at_current(-24.845673, 400.0, 0.1)) == pytest.approx(-10e3, rel=1e-6)
+    # no power on the operating branch draws the matched-load current (2000 A) or more
+    beyond = power_at_current([2000.0, 3000.0], 400.0, 0.1)
+    assert bool(np.all(np.isinf(beyond)))
+
+
+@given(v=voltages, r=resistances, fraction=st.floats(-3.0, 0.999))
+def test_power_at_current_inverts_pack_current(v: float, r: float, fraction: float) -> None:
+    p_max = v * v / (4.0 * r)
+    current = float(pack_current(fraction * p_max, v, r))
+    assert float(power_at_current(current, v, r)) == pytest.approx(
+        fraction * p_max, rel=1e-9, abs=1e-9 * p_max
+    )
+
+
+def test_power_at_terminal_voltage_by_hand() -> None:
+    # 400 V behind 0.1 Ohm sagging to 373.205 V carries 267.949 A: 100 kW
+    assert float(power_at_terminal_voltage(373.205081, 400.0, 0.1)) == pytest.approx(
+        100e3, rel=1e-8
+    )
+    # below V_oc / 2 no deliverable power sags it that far: the maximum power, 400 kW
+    assert float(power_at_terminal_voltage(150.0, 400.0, 0.1)) == pytest.approx(400e3)
+
+
+@given(v=voltages, r=resistances, fraction=st.floats(0.0, 0.999))
+def test_power_at_terminal_voltage_inverts_the_sag(v: float, r: float, fraction: float) -> None:
+    p_max = v * v / (4.0 * r)
+    sag = float(terminal_voltage(v, r, pack_current(fraction * p_max, v, r)))
+    assert float(power_at_terminal_voltage(sag, v, r)) == pytest.approx(
+        fraction * p_max, rel=1e-6, abs=1e-9 * p_max
+    )
+
+
+def test_cell_and_pack_currents_of_parallel_strings() -> None:
+    # 74 strings share 740 A: 10 A each; at a 20 A cell limit the pack carries 1480 A
+    assert float(cell_current(740.0, 74)) == pytest.approx(10.0, rel=1e-12)
+    assert float(pack_current_of_cells(20.0, 74)) == pytest.approx(1480.0, rel=1e-12)
+
+
+def test_state_of_charge_by_coulomb_counting() -> None:
+    # a 50 A h pack that has given 10 A h is at 80 %; 5 A h of regen brings it to 90 %
+    q = 50.0 * AH
+    assert float(state_of_charge(1.0, 10.0 * AH, q)) == pytest.approx(0.8, rel=1e-12)
+    assert float(state_of_charge(0.8, -5.0 * AH, q)) == pytest.approx(0.9, rel=1e-12)

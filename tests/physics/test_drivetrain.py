@@ -1,4 +1,4 @@
-"""Tests of evcalc.physics.drivetrain: the wheel force from motor torque."""
+"""Tests of evcalc.physics.drivetrain: the wheel force from motor torque, and the way back."""
 
 from __future__ import annotations
 
@@ -7,7 +7,15 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from evcalc.physics.drivetrain import motor_torque, wheel_force
+from evcalc.physics.drivetrain import (
+    motor_power,
+    motor_speed,
+    motor_torque,
+    wheel_force,
+    wheel_power,
+    wheel_speed,
+    wheel_torque,
+)
 
 
 def test_wheel_force_by_hand() -> None:
@@ -44,3 +52,39 @@ def test_wheel_force_inverts_motor_torque(
     force = float(wheel_force(torque, ratio, eta, radius, count))
     back = float(motor_torque(force * radius, ratio, eta, count))
     assert back == pytest.approx(torque, rel=1e-12, abs=1e-12)
+
+
+def test_motor_torque_by_hand_each_way() -> None:
+    # 3000 N on 0.3 m wheels, 8:1 at 95 %, two motors: 900 N m at the wheels;
+    # driving each motor gives 900 / (8 x 0.95 x 2), braking it takes 900 x 0.95 / (8 x 2)
+    t_w = float(wheel_torque(3000.0, 0.3))
+    assert t_w == pytest.approx(900.0, rel=1e-12)
+    assert float(motor_torque(t_w, 8.0, 0.95, 2)) == pytest.approx(59.210526, rel=1e-7)
+    assert float(motor_torque(-t_w, 8.0, 0.95, 2)) == pytest.approx(-53.4375, rel=1e-12)
+
+
+def test_motor_torque_with_the_direction_given_equals_the_sign_rule() -> None:
+    # a caller that splits the two directions gets, on its own side of zero, what the sign
+    # rule gives; and each direction applies its loss to every element it is given
+    torques = np.array([-400.0, -10.0, 0.0, 10.0, 400.0])
+    ratios = np.array([[4.0], [9.5]])
+    by_sign = motor_torque(torques, ratios, 0.93, 2)
+    ahead = motor_torque(torques, ratios, 0.93, 2, driving=True)
+    back = motor_torque(torques, ratios, 0.93, 2, driving=False)
+    np.testing.assert_allclose(np.where(torques >= 0, ahead, back), by_sign, rtol=1e-15)
+    np.testing.assert_allclose(ahead, torques / (ratios * 0.93 * 2), rtol=1e-15)
+    np.testing.assert_allclose(back, torques * 0.93 / (ratios * 2), rtol=1e-15)
+
+
+def test_motor_speed_from_vehicle_speed_by_hand() -> None:
+    # 30 m/s on 0.3 m wheels: 100 rad/s at the wheels, 819 rad/s behind 8.19:1
+    assert float(motor_speed(wheel_speed(30.0, 0.3), 8.19)) == pytest.approx(819.0, rel=1e-12)
+
+
+@given(power=st.floats(-1e5, 1e5), eta=st.floats(0.5, 1.0))
+def test_wheel_power_inverts_motor_power(power: float, eta: float) -> None:
+    back = float(wheel_power(motor_power(power, eta), eta))
+    assert back == pytest.approx(power, rel=1e-12, abs=1e-9)
+    # the loss is the drivetrain's either way: driving the wheels get less than the shafts
+    # give, braking they give up more than the shafts receive (P_w <= P_m both ways)
+    assert float(wheel_power(power, eta)) <= power + 1e-12 * abs(power)

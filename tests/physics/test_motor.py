@@ -11,6 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 
+from evcalc.physics.cycle import uniform_slopes
 from evcalc.physics.motor import (
     DCMotorFit,
     continuous_torque,
@@ -21,9 +22,13 @@ from evcalc.physics.motor import (
     dc_voltage,
     efficiency_from_map,
     efficiency_from_power_fraction,
+    efficiency_from_power_grid,
+    efficiency_from_uniform_map,
     electrical_power,
     envelope_torque,
     fit_dc_motor,
+    grid_torque,
+    shaft_power,
 )
 from evcalc.units import RPM
 
@@ -227,6 +232,69 @@ def test_electrical_power_always_carries_the_losses(power: float, efficiency: fl
     electric = float(electrical_power(power, efficiency))
     assert electric >= power - 1e-9 * abs(power)
     assert abs(electric) <= abs(power) / efficiency * (1.0 + 1e-12)
+
+
+# --- the same models on the uniform grids of a batch ----------------------------------------
+
+# two motors' envelopes on 5 speeds from 0 to their maximum: 100 N m to base speed, then
+# constant power (motor 0: 1000 rad/s max, 400 rad/s base; motor 1: 500 rad/s, 250 rad/s)
+MAX_SPEED = np.array([1000.0, 500.0])
+PEAK = envelope_torque(
+    np.linspace(0.0, 1.0, 5) * MAX_SPEED[:, None],
+    100.0,
+    np.array([[400.0], [250.0]]),
+    MAX_SPEED[:, None],
+)
+
+
+def test_grid_torque_is_the_envelope_at_grid_speeds_and_linear_between() -> None:
+    rows = np.array([0, 1, 0])
+    # grid speeds of each design's motor: the envelope itself (motor 0 at 750 rad/s:
+    # 40 kW / 750; motor 1 at 250 rad/s: the corner, 100 N m)
+    speeds = np.array([[0.0, 750.0, 1000.0], [125.0, 250.0, 500.0], [500.0, 625.0, 1200.0]])
+    torque = grid_torque(speeds, MAX_SPEED, PEAK, uniform_slopes(PEAK), rows)
+    assert torque[0] == pytest.approx([100.0, 40e3 / 750.0, 40.0], rel=1e-12)
+    assert torque[1] == pytest.approx([100.0, 100.0, 50.0], rel=1e-12)
+    # between grid speeds (500 and 750 rad/s) the chord of the envelope: 80 and 53.3 N m;
+    # beyond the maximum speed the value there (the check judges the speed itself)
+    chord = 0.5 * (40e3 / 500.0 + 40e3 / 750.0)
+    assert torque[2] == pytest.approx([80.0, chord, 40.0], rel=1e-12)
+
+
+def test_efficiency_from_power_grid_reads_the_power_fraction_table() -> None:
+    # a table over |P| / P_peak on 5 points: linear in the fraction, which the grid reproduces
+    # exactly; two motors sharing 30 kW of a 40 kW peak each run at 37.5 % of peak
+    fraction = np.linspace(0.0, 1.0, 5)
+    table = np.stack([0.70 + 0.2 * fraction, np.full(5, 0.9)])
+    peak = np.array([40e3, 10e3])
+    power = np.array([[0.0, 15e3, -15e3, 30e3, 60e3]])
+    eta = efficiency_from_power_grid(power, peak, table, uniform_slopes(table), np.array([0]))
+    assert eta[0] == pytest.approx([0.70, 0.775, 0.775, 0.85, 0.90], rel=1e-12)
+    shared = efficiency_from_power_grid(power, peak, table, uniform_slopes(table), [0], 2)
+    assert shared[0, 3] == pytest.approx(0.70 + 0.2 * 0.375, rel=1e-12)
+    # the batch reading agrees with the datasheet-table function on the same table
+    direct = efficiency_from_power_fraction(power[0], 40e3, fraction, table[0])
+    assert eta[0] == pytest.approx(direct, rel=1e-12)
+
+
+def test_efficiency_from_uniform_map_equals_the_map_function_on_its_grid() -> None:
+    # the bilinear plane on a 4 x 3 grid over [0, 400 rad/s] x [0, 10 N m]
+    speed_grid = np.linspace(0.0, 400.0, 4)
+    torque_grid = np.linspace(0.0, 10.0, 3)
+    table = _plane(speed_grid[:, None], torque_grid[None, :])[None]
+    speed = np.array([[0.0, 50.0, 333.0, 400.0]])
+    torque = np.array([[0.0, -2.5, 9.9, 10.0]])
+    eta = efficiency_from_uniform_map(speed, torque, [400.0], [10.0], table, [0])
+    assert eta == pytest.approx(_plane(speed, np.abs(torque)), rel=1e-12)
+    assert eta[0] == pytest.approx(
+        efficiency_from_map(speed[0], torque[0], speed_grid, torque_grid, table[0]), rel=1e-12
+    )
+
+
+def test_shaft_power_by_hand() -> None:
+    # two motors at 120 N m and 600 rad/s: 144 kW; generating, the sign follows the torque
+    assert float(shaft_power(120.0, 600.0, 2)) == pytest.approx(144e3, rel=1e-12)
+    assert float(shaft_power(-50.0, 300.0)) == pytest.approx(-15e3, rel=1e-12)
 
 
 # --- DC-motor model -------------------------------------------------------------------------

@@ -17,6 +17,7 @@ from evcalc.errors import InputError
 from evcalc.physics.ocv import (
     OCV_CURVES,
     charge_energy,
+    ocv_from_grid,
     ocv_shape,
     open_circuit_voltage,
     soc_at_voltage,
@@ -183,6 +184,34 @@ def test_voltage_is_linear_between_points_and_clipped() -> None:
     assert float(soc_at_voltage(3.65, LINE_SOC, LINE_V)) == pytest.approx(0.65)
     assert float(soc_at_voltage(2.0, LINE_SOC, LINE_V)) == pytest.approx(0.0, abs=1e-12)
     assert float(soc_at_voltage(4.5, LINE_SOC, LINE_V)) == pytest.approx(1.0)
+
+
+def test_grid_reading_is_the_nearest_grid_point() -> None:
+    # two cells on an 11-point grid (steps of 0.1): V = 3 + s and V = 2 + 2 s
+    grid = np.linspace(0.0, 1.0, 11)
+    table = np.stack([3.0 + grid, 2.0 + 2.0 * grid])
+    rows = np.array([0, 1])
+    # 0.34 reads the point at 0.3, 0.36 the one at 0.4; outside [0, 1] the ends
+    assert ocv_from_grid(np.array([0.34, 0.36]), table, rows) == pytest.approx([3.3, 2.8])
+    assert ocv_from_grid(np.array([-0.5, 1.5]), table, rows) == pytest.approx([3.0, 4.0])
+    # per design and step: each row reads its own cell
+    trace = ocv_from_grid(np.array([[0.0, 0.5, 1.0], [0.0, 0.5, 1.0]]), table, rows)
+    assert trace == pytest.approx(np.array([[3.0, 3.5, 4.0], [2.0, 3.0, 4.0]]))
+
+
+def test_grid_reading_agrees_with_the_curve_on_the_catalogue_grid() -> None:
+    # the catalogue's 1001-point grid: exact at the grid points, and elsewhere at most half a
+    # step (0.05 % of SOC) from the curve, so within half a step times its steepest slope
+    # (23.9 V per unit SOC, the NMC curve near empty): 12 mV
+    grid, voltage = OCV_CURVES["NMC"]
+    fine = np.linspace(0.0, 1.0, 1001)
+    table = open_circuit_voltage(fine, grid, voltage)[None]
+    rows = np.zeros(fine.size, dtype=np.intp)
+    assert ocv_from_grid(fine, table, rows) == pytest.approx(table[0], rel=1e-12)
+    socs = np.random.default_rng(5).uniform(0.0, 1.0, fine.size)
+    error = np.abs(ocv_from_grid(socs, table, rows) - open_circuit_voltage(socs, grid, voltage))
+    steepest = float(np.max(np.diff(voltage) / np.diff(grid)))
+    assert float(np.max(error)) <= 0.5 / 1000 * steepest * (1 + 1e-9)
 
 
 def test_scalars_and_arrays_give_the_same_values() -> None:

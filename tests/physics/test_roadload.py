@@ -233,3 +233,93 @@ def test_rotor_equivalent_mass_by_hand() -> None:
         1000.0, rotor_inertia=0.05, gear_ratio=ratios, wheel_radius=0.3, motor_count=2
     )
     assert total == pytest.approx(1000.0 + masses, rel=1e-12)
+
+
+def test_inertia_force_by_hand() -> None:
+    # 1550 kg (rotating parts in) at 0.4 m/s^2: 620 N; braking at 1 m/s^2: -1550 N
+    assert float(roadload.inertia_force(1550.0, 0.4)) == pytest.approx(620.0, rel=1e-12)
+    assert float(roadload.inertia_force(1550.0, -1.0)) == pytest.approx(-1550.0, rel=1e-12)
+
+
+def test_drag_force_is_the_aero_force_of_its_constant() -> None:
+    # k = 1/2 x 1.2 x 0.3 x 2.2 = 0.396 kg/m; at 20 m/s into a 5 m/s head wind: 0.396 x 625
+    k = 0.5 * 1.2 * 0.3 * 2.2
+    assert float(roadload.drag_force(20.0, k, 5.0)) == pytest.approx(247.5, rel=1e-12)
+    for v, w in [(20.0, 5.0), (3.0, -10.0), (0.0, 0.0), (30.0, 0.0)]:
+        assert float(roadload.drag_force(v, k, w)) == pytest.approx(
+            float(roadload.aero_force(v, 1.2, 0.3, 2.2, w)), rel=1e-12, abs=1e-12
+        )
+
+
+def test_sine_and_cosine_given_equal_the_angle_given() -> None:
+    # the steps of a cycle carry sin(theta) and cos(theta); passing them instead of theta
+    # changes nothing (a 6 % grade, theta = atan(0.06))
+    theta = math.atan(0.06)
+    by_angle = float(roadload.grade_force(1200.0, theta, 9.81))
+    by_sine = float(roadload.grade_force(1200.0, gravity=9.81, sin_angle=math.sin(theta)))
+    assert by_sine == pytest.approx(by_angle, rel=1e-12)
+    assert by_angle == pytest.approx(1200.0 * 9.81 * 0.06 / math.sqrt(1.0036), rel=1e-12)
+    rolling = roadload.rolling_force(1200.0, 20.0, 0.012, angle=theta, reference_speed=38.73)
+    cosine = roadload.rolling_force(
+        1200.0, 20.0, 0.012, cos_angle=math.cos(theta), reference_speed=38.73
+    )
+    assert float(cosine) == pytest.approx(float(rolling), rel=1e-12)
+
+
+def test_infinite_reference_speed_is_a_constant_coefficient() -> None:
+    # v_ref = inf is how a batch says "no speed term" for every design
+    speeds = np.array([0.0, 10.0, 40.0])
+    assert roadload.rolling_speed_factor(speeds, math.inf) == pytest.approx([1.0, 1.0, 1.0])
+    assert roadload.rolling_speed_factor(speeds, None) == pytest.approx([1.0, 1.0, 1.0])
+    # the paper's v_ref = sqrt(1500) m/s: 1 + 1600 / 1500 at 40 m/s
+    assert roadload.rolling_speed_factor(40.0, math.sqrt(1500.0)) == pytest.approx(
+        1.0 + 1600.0 / 1500.0, rel=1e-12
+    )
+    assert roadload.rolling_coefficient(40.0, 0.02, math.sqrt(1500.0)) == pytest.approx(
+        0.02 * (1.0 + 1600.0 / 1500.0), rel=1e-12
+    )
+
+
+def test_road_load_broadcasts_designs_against_a_trace() -> None:
+    # two vehicles (a column) over a speed trace (a row): each row is that vehicle alone, and
+    # a part that depends only on shared figures stays one trace long
+    speeds = np.array([0.0, 8.0, 16.0, 24.0])
+    theta = np.array([0.0, 0.02, 0.04, 0.0])
+    masses = np.array([[1200.0], [1500.0]])
+    both = roadload.road_load(
+        mass=masses,
+        effective_mass=masses * 1.04,
+        speed=speeds,
+        acceleration=0.5,
+        sin_angle=np.sin(theta),
+        cos_angle=np.cos(theta),
+        f0=0.011,
+        reference_speed=38.73,
+        drag_constant=0.36,
+        wind_speed=1.0,
+    )
+    assert both.total.shape == (2, 4)
+    assert both.aero.shape == (4,)  # the drag does not depend on the mass
+    for row, m in enumerate(masses[:, 0]):
+        alone = roadload.road_load(
+            mass=m,
+            effective_mass=m * 1.04,
+            speed=speeds,
+            acceleration=0.5,
+            angle=theta,
+            f0=0.011,
+            reference_speed=38.73,
+            air_density=1.2,
+            drag_coefficient=0.3,
+            frontal_area=2.0,  # 1/2 x 1.2 x 0.3 x 2.0 = 0.36 kg/m
+            wind_speed=1.0,
+        )
+        np.testing.assert_allclose(both.total[row], alone.total, rtol=1e-12)
+
+
+def test_road_load_refuses_half_an_angle_or_no_drag() -> None:
+    kw = {"mass": 1.0, "effective_mass": 1.0, "speed": 1.0, "f0": 0.01}
+    with pytest.raises(TypeError, match="sin_angle and cos_angle"):
+        roadload.road_load(sin_angle=0.1, drag_constant=0.3, **kw)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="drag_constant"):
+        roadload.road_load(air_density=1.2, **kw)  # type: ignore[arg-type]
