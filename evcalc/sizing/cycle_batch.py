@@ -2,8 +2,8 @@ r"""The drive-cycle check: designs driven over a speed trace, every limit checke
 
 Vectorised over arrays of shape (designs, steps): designs with different motors, ratios,
 masses and packs run together in one call (:func:`check_batch`), in chunks of designs so
-that memory stays bounded. Per step (FASTSim / ADVISOR step arithmetic, see
-:mod:`evcalc.physics.cycle`):
+that memory stays bounded (:mod:`evcalc.sizing.batch_run`). Per step (FASTSim / ADVISOR step
+arithmetic, see :mod:`evcalc.physics.cycle`):
 
 1. road load split into inertia, grade, rolling and drag (:mod:`evcalc.physics.roadload`;
    linear in mass, so per-design masses are outer products with the trace); a stopped
@@ -34,7 +34,6 @@ losses + motor losses + pack losses + auxiliary, step by step.
 from __future__ import annotations
 
 import math
-import os
 from typing import NamedTuple
 
 import numpy as np
@@ -43,9 +42,11 @@ from numpy.typing import NDArray
 from evcalc.catalogue.arrays import OCV_GRID, POWER_GRID, TORQUE_GRID, CellArrays, MotorArrays
 from evcalc.physics._array import Array
 from evcalc.physics.cycle import Steps, run_time, uniform_bilinear, uniform_interp
+from evcalc.sizing.batch_run import chunked
 
 __all__ = [
     "KINDS",
+    "SPEED_TOLERANCE",
     "BatchResult",
     "DesignBatch",
     "PackBatch",
@@ -63,11 +64,9 @@ KINDS = (
 )
 """Kinds of violation the check finds (the JSON `cycle.violations[].kind`), in report order."""
 
-_PROCESS_ELEMENTS = 1 << 21  # design-steps from which a batch is shared among processes
 SPEED_TOLERANCE = 1e-3
 """A motor speed this far above the maximum passes: datasheet speeds carry 3-4 digits (the
 same slack motor selection gives a fixed gear ratio)."""
-_CHUNK_ELEMENTS = 1 << 14  # designs x steps per chunk: 128 kB per float64 array, in cache
 
 
 class DesignBatch(NamedTuple):
@@ -192,14 +191,6 @@ class BatchResult(NamedTuple):
         return np.asarray(total == 0)
 
 
-def _rows_of_designs(batch: DesignBatch, rows: slice) -> DesignBatch:
-    return DesignBatch(*(f[rows] for f in batch))  # type: ignore[arg-type]
-
-
-def _rows_of_packs(batch: PackBatch, rows: slice) -> PackBatch:
-    return PackBatch(*(f[rows] for f in batch))  # type: ignore[arg-type]
-
-
 def check_batch(
     steps: Steps,
     designs: DesignBatch,
@@ -234,105 +225,27 @@ def check_batch(
         batches of more than about two million design-steps, else none; 1 for none). numpy's
         small-array work holds the interpreter lock, so threads would not help.
     """
-    n_designs = len(designs.mass)
-    n_steps = len(steps.dt)
-    size = chunk or max(1, _CHUNK_ELEMENTS // max(n_steps, 1))
-    count = workers
-    if count is None:
-        count = (os.cpu_count() or 1) if n_designs * n_steps >= _PROCESS_ELEMENTS else 1
-    count = max(1, min(count, n_designs // max(size, 1)))
-    if count > 1 and not traces:
-        return _in_processes(steps, designs, motors, packs, cells, size, count)
-    parts = [
-        _check_chunk(
-            steps,
-            _rows_of_designs(designs, slice(start, start + size)),
-            motors,
-            None if packs is None else _rows_of_packs(packs, slice(start, start + size)),
-            cells,
-            traces,
-        )
-        for start in range(0, n_designs, size)
-    ]
-    return _concatenate(parts, steps)
+    return chunked(
+        _check_rows,
+        (steps, motors, cells),
+        (designs, packs),
+        designs=len(designs.mass),
+        steps=len(steps.dt),
+        keep=traces,
+        chunk=chunk,
+        workers=workers,
+    )
 
 
-def _share(
-    steps: Steps,
-    designs: DesignBatch,
-    motors: MotorArrays,
-    packs: PackBatch | None,
-    cells: CellArrays | None,
-    size: int,
+def _check_rows(
+    shared: tuple[Steps, MotorArrays, CellArrays | None],
+    rows: tuple[DesignBatch, PackBatch | None],
+    keep: bool,
 ) -> BatchResult:
-    """One process's share of a batch, checked in chunks in that process."""
-    return check_batch(steps, designs, motors, packs, cells, chunk=size, workers=1)
-
-
-def _in_processes(
-    steps: Steps,
-    designs: DesignBatch,
-    motors: MotorArrays,
-    packs: PackBatch | None,
-    cells: CellArrays | None,
-    size: int,
-    count: int,
-) -> BatchResult:
-    """The batch split into ``count`` contiguous shares, one per process, results in order."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    n = len(designs.mass)
-    bounds = np.linspace(0, n, count + 1).round().astype(int)
-    shares = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("fork" if "fork" in methods else None)
-    with ProcessPoolExecutor(count, mp_context=context) as pool:
-        futures = [
-            pool.submit(
-                _share,
-                steps,
-                _rows_of_designs(designs, rows),
-                motors,
-                None if packs is None else _rows_of_packs(packs, rows),
-                cells,
-                size,
-            )
-            for rows in shares
-        ]
-        parts = [f.result() for f in futures]
-    return _concatenate(parts, steps)
-
-
-def _concatenate(parts: list[BatchResult], steps: Steps) -> BatchResult:
-    if len(parts) == 1:
-        return parts[0]
-    first = parts[0]
-    fields: dict[str, object] = {}
-    for name in BatchResult._fields:
-        value = getattr(first, name)
-        if name in ("duration", "distance"):
-            fields[name] = value
-        elif name in ("violation_steps", "worst"):
-            fields[name] = {k: np.concatenate([getattr(p, name)[k] for p in parts]) for k in value}
-        elif name == "traces":
-            fields[name] = None if value is None else _concatenate_traces([p.traces for p in parts])
-        else:
-            fields[name] = np.concatenate([getattr(p, name) for p in parts])
-    return BatchResult(**fields)  # type: ignore[arg-type]
-
-
-def _concatenate_traces(parts: list[Traces | None]) -> Traces:
-    known = [p for p in parts if p is not None]
-    out: dict[str, object] = {}
-    for name in Traces._fields:
-        if name == "violations":
-            out[name] = {
-                k: np.concatenate([p.violations[k] for p in known]) for k in known[0].violations
-            }
-        else:
-            out[name] = np.concatenate([getattr(p, name) for p in known])
-    return Traces(**out)  # type: ignore[arg-type]
+    """One chunk of designs, as :func:`evcalc.sizing.batch_run.chunked` calls it."""
+    st, motors, cells = shared
+    designs, packs = rows
+    return _check_chunk(st, designs, motors, packs, cells, keep)
 
 
 def _per(x: Array) -> Array | float:
