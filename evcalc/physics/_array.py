@@ -7,7 +7,15 @@ from numpy.typing import ArrayLike, NDArray
 
 Array = NDArray[np.float64]
 
+_FLOAT64 = np.dtype(np.float64)
+
 
 def f64(x: ArrayLike) -> Array:
-    """``x`` as a float64 array (0-d for a scalar)."""
+    """``x`` as a float64 array (0-d for a scalar).
+
+    A float64 array is returned as it is, as ``numpy.asarray`` would, without the call: the
+    physics functions convert every argument, and the batch check calls them on its chunks'
+    arrays many times a design."""
+    if type(x) is np.ndarray and x.dtype is _FLOAT64:
+        return x
     return np.asarray(x, dtype=np.float64)

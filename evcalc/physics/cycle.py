@@ -264,7 +264,7 @@ def run_time(mask: NDArray[np.bool_], dt: ArrayLike) -> Array:
     return f64(np.where(mask, total - reset, 0.0))
 
 
-def time_rms(values: ArrayLike, dt: ArrayLike) -> Array:
+def time_rms(values: ArrayLike, dt: ArrayLike, duration: float | None = None) -> Array:
     r"""Root mean square over time, along the last axis, of a quantity held over each step.
 
     Parameters
@@ -273,6 +273,8 @@ def time_rms(values: ArrayLike, dt: ArrayLike) -> Array:
         Shape (..., steps): the value over each step (a motor torque, a pack current).
     dt : array_like
         Step durations, shape (steps,). [s]
+    duration : float, optional
+        Their sum, when the caller has it (:attr:`Steps.duration`). [s]
 
     Returns
     -------
@@ -288,8 +290,8 @@ def time_rms(values: ArrayLike, dt: ArrayLike) -> Array:
     """
     x = np.asarray(values, dtype=np.float64)
     step = np.asarray(dt, dtype=np.float64)
-    duration = float(step.sum())
+    total = float(step.sum()) if duration is None else duration
     square = (x * x) @ step
-    if duration <= 0.0:
+    if total <= 0.0:
         return f64(np.zeros_like(square))
-    return f64(np.sqrt(square / duration))
+    return f64(np.sqrt(square / total))

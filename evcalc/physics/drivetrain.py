@@ -132,7 +132,9 @@ def wheel_force(
     return f64(np.where(t >= 0.0, t * i * eta, t * i / eta) * motor_count / f64(wheel_radius))
 
 
-def wheel_power(motor_power: ArrayLike, efficiency: ArrayLike) -> Array:
+def wheel_power(
+    motor_power: ArrayLike, efficiency: ArrayLike, *, driving: bool | None = None
+) -> Array:
     """Power at the wheels for a total mechanical power at the motor shafts. [W]
 
     Parameters
@@ -142,6 +144,10 @@ def wheel_power(motor_power: ArrayLike, efficiency: ArrayLike) -> Array:
         direction (the drivetrain's loss is a share of it either way). [W]
     efficiency : array_like
         Drivetrain efficiency. [-]
+    driving : bool or None
+        The direction the power flows: None from the sign of each power; True (motors to
+        wheels) or False (wheels to motors) for every element, for a caller that has split
+        the two directions.
 
     Notes
     -----
@@ -150,7 +156,9 @@ def wheel_power(motor_power: ArrayLike, efficiency: ArrayLike) -> Array:
     """
     p = f64(motor_power)
     eta = f64(efficiency)
-    return f64(np.where(p >= 0.0, p * eta, p / eta))
+    if driving is None:
+        return f64(np.where(p >= 0.0, p * eta, p / eta))
+    return f64(p * eta if driving else p / eta)
 
 
 def motor_power(wheel_power: ArrayLike, efficiency: ArrayLike) -> Array:

@@ -72,6 +72,8 @@ def test_time_rms_by_hand() -> None:
     rows = time_rms(np.array([[-3.0, -3.0, -3.0], [1.0, 2.0, 3.0]]), [1.0, 1.0, 2.0])
     assert rows == pytest.approx([3.0, math.sqrt((1.0 + 4.0 + 18.0) / 4.0)], rel=1e-12)
     assert float(time_rms([5.0], [0.0])) == 0.0  # no time, no average
+    # the steps' duration, given, is used as it is (here the 4 s they last)
+    assert float(time_rms([10.0, 0.0], [1.0, 3.0], 4.0)) == pytest.approx(5.0, rel=1e-12)
 
 
 def test_run_time_counts_each_run_from_its_start() -> None:

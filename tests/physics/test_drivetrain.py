@@ -88,3 +88,6 @@ def test_wheel_power_inverts_motor_power(power: float, eta: float) -> None:
     # the loss is the drivetrain's either way: driving the wheels get less than the shafts
     # give, braking they give up more than the shafts receive (P_w <= P_m both ways)
     assert float(wheel_power(power, eta)) <= power + 1e-12 * abs(power)
+    # with the direction given, the same on its own side of zero
+    ahead, back = wheel_power(power, eta, driving=True), wheel_power(power, eta, driving=False)
+    assert float(ahead if power >= 0 else back) == pytest.approx(float(wheel_power(power, eta)))
