@@ -23,6 +23,7 @@ import numpy as np
 
 from evcalc.catalogue.models import CellEntry, EfficiencyMap, MotorEntry
 from evcalc.physics._array import Array
+from evcalc.physics.cycle import uniform_slopes
 
 __all__ = [
     "EFFICIENCY_GRID",
@@ -61,21 +62,22 @@ class MotorArrays(NamedTuple):
     voltage_low: Array
     voltage_high: Array
     peak_curve: Array
+    """Peak torque at speeds ``x * max_speed``, ``x`` on the uniform grid, every motor. [N m]"""
     continuous_curve: Array
+    """Continuous torque on the same grid. [N m]"""
     efficiency: Array
     """Efficiency on the (speed / max_speed, torque / peak_torque) grid, every motor."""
     power_efficiency: Array
     """Efficiency on the |power| / peak_power grid (exact for power-only models)."""
     has_map: Array
     """1 where the efficiency depends on speed and torque apart (a map), else 0."""
-    peak_flat: Array
-    """``peak_curve`` flattened, for gathers by ``row * TORQUE_GRID + j``."""
     peak_slope: Array
-    """The rise of ``peak_curve`` over each grid interval, flattened (0 after the last)."""
-    power_flat: Array
-    """``power_efficiency`` flattened."""
+    """The rise of ``peak_curve`` over each grid interval, 0 at the last point
+    (:func:`evcalc.physics.cycle.uniform_slopes`)."""
+    continuous_slope: Array
+    """The rise of ``continuous_curve`` likewise."""
     power_slope: Array
-    """The rise of ``power_efficiency`` over each interval, flattened (0 after the last)."""
+    """The rise of ``power_efficiency`` likewise."""
 
     def row_of(self, motor_id: str) -> int:
         """The row of a motor id."""
@@ -148,24 +150,14 @@ def motor_arrays(motors: Sequence[MotorEntry]) -> MotorArrays:
         efficiency=efficiency,
         power_efficiency=power_efficiency,
         has_map=_vector([1.0 if isinstance(m.efficiency, EfficiencyMap) else 0.0 for m in motors]),
-        peak_flat=peak_curve.ravel(),
-        peak_slope=_slopes(peak_curve),
-        power_flat=power_efficiency.ravel(),
-        power_slope=_slopes(power_efficiency),
+        peak_slope=uniform_slopes(peak_curve),
+        continuous_slope=uniform_slopes(continuous_curve),
+        power_slope=uniform_slopes(power_efficiency),
     )
 
 
 def _vector(values: Sequence[float]) -> Array:
     return np.asarray(values, dtype=np.float64)
-
-
-def _slopes(table: Array) -> Array:
-    """The rise of each row over each grid interval, flattened, 0 after a row's last point:
-    a linear interpolation is then two gathers, a multiply and an add, and reading exactly
-    at the end of the grid stays in the row."""
-    slope = np.zeros_like(table)
-    slope[:, :-1] = np.diff(table, axis=1)
-    return slope.ravel()
 
 
 def cell_arrays(cells: Sequence[CellEntry]) -> CellArrays:

@@ -37,7 +37,6 @@ __all__ = [
     "steps",
     "time_rms",
     "uniform_bilinear",
-    "uniform_interp",
     "uniform_lookup",
     "uniform_slopes",
 ]
@@ -66,8 +65,6 @@ class Steps(NamedTuple):
     """Sum of mean speed x duration. [m]"""
     vdt: Array
     """Mean speed x duration of each step: a force times it is the step's work. [m]"""
-    still_air: Array
-    """v |v| in still air, the drag term per unit of 1/2 rho Cd A. [m^2/s^2]"""
 
 
 def steps(time: ArrayLike, speed: ArrayLike, grade: ArrayLike | None = None) -> Steps:
@@ -106,37 +103,7 @@ def steps(time: ArrayLike, speed: ArrayLike, grade: ArrayLike | None = None) -> 
         duration=float(dt.sum()),
         distance=float(vdt.sum()),
         vdt=vdt,
-        still_air=mean * np.abs(mean),
     )
-
-
-def uniform_interp(table: ArrayLike, row: ArrayLike, x: ArrayLike) -> Array:
-    r"""Linear interpolation in rows of a table sampled on a uniform grid over [0, 1].
-
-    Parameters
-    ----------
-    table : array_like
-        Shape (rows, n): row k holds a function's values at :math:`x_j = j / (n - 1)`.
-    row : array_like
-        Integer row of each design, shape (designs,).
-    x : array_like
-        Where to read, shape (designs, steps); clipped to [0, 1]. [-]
-
-    Returns
-    -------
-    numpy.ndarray
-        Shape (designs, steps): :math:`(1-s)\,T_{k,j} + s\,T_{k,j+1}` with
-        :math:`j = \lfloor x (n-1) \rfloor`, :math:`s = x (n-1) - j`.
-    """
-    values = f64(table)
-    n = values.shape[1]
-    flat = values.ravel()
-    pos = np.clip(f64(x), 0.0, 1.0) * (n - 1)
-    j = np.minimum(pos.astype(np.intp), n - 2)
-    s = pos - j
-    base = (np.asarray(row, dtype=np.intp) * n)[:, None] + j
-    low = flat.take(base)
-    return f64(low + s * (flat.take(base + 1) - low))
 
 
 def uniform_slopes(table: ArrayLike) -> Array:

@@ -2,21 +2,27 @@ r"""The drive-cycle check: designs driven over a speed trace, every limit checke
 
 Vectorised over arrays of shape (designs, steps): designs with different motors, ratios,
 masses and packs run together in one call (:func:`check_batch`), in chunks of designs so
-that memory stays bounded (:mod:`evcalc.sizing.batch_run`). Per step (FASTSim / ADVISOR step
-arithmetic, see :mod:`evcalc.physics.cycle`):
+that memory stays bounded (:mod:`evcalc.sizing.batch_run`). The check composes the physics
+of :mod:`evcalc.physics`, which broadcasts a per-design figure (a column, or a float when
+every design shares it) against a trace; per step (FASTSim / ADVISOR step arithmetic,
+:mod:`evcalc.physics.cycle`):
 
-1. road load split into inertia, grade, rolling and drag (:mod:`evcalc.physics.roadload`;
-   linear in mass, so per-design masses are outer products with the trace); a stopped
-   vehicle (both ends of the step at rest) needs no force: its brakes hold it;
+1. the road load split into inertia (with the motors' rotors), grade, rolling and drag
+   (:func:`evcalc.physics.roadload.road_load`); a stopped vehicle (both ends of the step at
+   rest) needs no force: its brakes hold it;
 2. wheel torque and speed; motor torque and speed through the ratio and the drivetrain
-   (:mod:`evcalc.physics.drivetrain`), against the motor's peak envelope and maximum speed;
+   (:mod:`evcalc.physics.drivetrain`), against the motor's peak envelope and maximum speed
+   (:func:`evcalc.physics.motor.grid_torque`);
 3. braking: the share ``regen`` of the braking force goes through the motors (none for a
    motor that cannot regenerate), within their peak envelope and the pack's charge-current
    limit; the friction brakes take the rest;
-4. motor losses from the catalogue's efficiency model, driving and generating; auxiliary
-   power; the pack's terminal power and current from :math:`P = V_{oc} I - R I^2`
+4. motor losses from the catalogue's efficiency model, driving and generating
+   (:func:`evcalc.physics.motor.efficiency_from_power_grid` or
+   :func:`~evcalc.physics.motor.efficiency_from_uniform_map`, then
+   :func:`~evcalc.physics.motor.electrical_power`); auxiliary power; the pack's terminal
+   power and current from :math:`P = V_{oc} I - R I^2`
    (:func:`evcalc.physics.battery.pack_current`) with :math:`V_{oc}` read from the cell's
-   open-circuit-voltage curve at the state of charge;
+   open-circuit-voltage curve at the state of charge (:func:`evcalc.physics.ocv.ocv_from_grid`);
 5. the state of charge from the charge drawn, starting full. The current depends on the
    state of charge through :math:`V_{oc}`: the check takes :math:`V_{oc}` at the cycle's
    mean state of charge for the whole cycle (over one cycle it moves by a few per cent around
@@ -33,15 +39,16 @@ losses + motor losses + pack losses + auxiliary, step by step.
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
-from evcalc.catalogue.arrays import OCV_GRID, POWER_GRID, TORQUE_GRID, CellArrays, MotorArrays
+from evcalc.catalogue.arrays import CellArrays, MotorArrays
+from evcalc.physics import battery, cycle, drivetrain, ocv, roadload
+from evcalc.physics import motor as motor_physics
 from evcalc.physics._array import Array
-from evcalc.physics.cycle import Steps, run_time, uniform_bilinear, uniform_interp
+from evcalc.physics.cycle import Steps
 from evcalc.sizing.batch_run import chunked
 
 __all__ = [
@@ -274,92 +281,104 @@ def _check_chunk(
     cells: CellArrays | None,
     keep: bool,
 ) -> BatchResult:
-    dt, v, a = st.dt, st.speed, st.acceleration
+    dt, v = st.dt, st.speed
     n_d = len(d.mass)
     shape = (n_d, len(dt))
     duration = st.duration
     k = d.motor
     vdt = st.vdt
 
-    # 1. road load: each part a per-design figure (a float when shared) times a trace term,
-    #    so a shared vehicle's force is computed once; a stopped vehicle needs no force (its
-    #    brakes hold it) and its energies are zero (v = 0)
+    # 1. road load: the vehicle's figures are floats when every design shares them, so a shared
+    #    vehicle's force is one trace long; the rotors join the inertia where the catalogue
+    #    gives them. A stopped vehicle needs no force (its brakes hold it) and its energies are
+    #    zero (v = 0)
     inertia = motors.rotor_inertia[k]
+    inertia_mass = d.effective_mass
     if inertia.any():
-        rotors = d.motor_count * inertia * d.gear_ratio**2 / d.wheel_radius**2
-        inertia_mass = _per(d.effective_mass + rotors)
-    else:
-        inertia_mass = _per(d.effective_mass)
-    weight = _per(d.mass * d.gravity)
-    rolling_weight = weight * _per(d.rolling_resistance)
-    drag_area = _per(d.drag_area)
-    sin_term = st.sin
-    v_ref = _per(d.rolling_reference_speed)
-    rolling_term = st.cos if v_ref == math.inf else st.cos * (1.0 + (v / v_ref) ** 2)
-    wind = _per(d.wind_speed)
-    if isinstance(wind, float) and wind == 0.0:
-        drag_term = st.still_air
-    else:
-        air = v + wind
-        drag_term = air * np.abs(air)
-    force = np.where(
-        v > 0.0,
-        inertia_mass * a
-        + weight * sin_term
-        + rolling_weight * rolling_term
-        + drag_area * drag_term,
-        0.0,
+        inertia_mass = roadload.effective_mass(
+            d.effective_mass,
+            wheel_radius=d.wheel_radius,
+            rotor_inertia=inertia,
+            gear_ratio=d.gear_ratio,
+            motor_count=d.motor_count,
+        )
+    radius = _per(d.wheel_radius)
+    load = roadload.road_load(
+        mass=_per(d.mass),
+        effective_mass=_per(inertia_mass),
+        speed=v,
+        acceleration=st.acceleration,
+        sin_angle=st.sin,
+        cos_angle=st.cos,
+        f0=_per(d.rolling_resistance),
+        reference_speed=_per(d.rolling_reference_speed),
+        drag_constant=_per(d.drag_area),
+        wind_speed=_per(d.wind_speed),
+        gravity=_per(d.gravity),
     )
+    force = np.where(v > 0.0, load.total, 0.0)
     wheel_power = force * v
     driving = force > 0.0
 
-    # 2. motors: the position on the envelope's uniform speed grid, and the envelope there
-    top = TORQUE_GRID - 1
-    max_speed = motors.max_speed[k]
-    pos = v * (d.gear_ratio / (d.wheel_radius * max_speed) * top)[:, None]
-    speed_over = pos > top * (1.0 + SPEED_TOLERANCE)
-    j = np.minimum(pos.astype(np.intp), top)
-    index = j + (k * TORQUE_GRID)[:, None]
-    available = motors.peak_flat.take(index) + (pos - j) * motors.peak_slope.take(index)
+    # 2. motors: speed through the ratio, and the peak envelope there
+    ratio = d.gear_ratio[:, None]
+    count = d.motor_count[:, None]
+    eta_d = d.drivetrain_efficiency[:, None]
+    wheel_speed = drivetrain.wheel_speed(v, radius)
+    speed = drivetrain.motor_speed(wheel_speed, ratio)
+    speed_over = speed > (motors.max_speed[k] * (1.0 + SPEED_TOLERANCE))[:, None]
+    available = motor_physics.grid_torque(
+        speed, motors.max_speed, motors.peak_curve, motors.peak_slope, k
+    )
     if speed_over.any():
         available[speed_over] = 0.0
 
     # 3. torque: driving through the drivetrain; braking through the motors (their share, within
-    #    the envelope), the friction brakes taking the rest
-    per_torque = d.wheel_radius / (d.gear_ratio * d.motor_count)
-    torque_drive = force * _per(per_torque / d.drivetrain_efficiency)
-    regen_share = d.regen * motors.regenerative[k]
-    torque_regen = np.minimum(
-        np.maximum(force * _per(-per_torque * d.drivetrain_efficiency * regen_share), 0.0),
-        available,
-    )
+    #    the envelope), the friction brakes taking the rest. Each direction is taken over every
+    #    step and the other direction's steps clipped away: two products, no per-step choice
+    wheel_torque = drivetrain.wheel_torque(force, radius)
+    torque_drive = drivetrain.motor_torque(wheel_torque, ratio, eta_d, count, driving=True)
+    share = _per(d.regen * motors.regenerative[k])
+    # the braking torque the motors take, as a positive figure (the wheel torque's negative)
+    braking = drivetrain.motor_torque(wheel_torque * -share, ratio, eta_d, count, driving=False)
+    torque_regen = np.minimum(np.maximum(braking, 0.0), available)
     # what the motors deliver: never more than their envelope (where the cycle asks more, the
     # step is a violation and the energy is what the envelope gives)
     torque = np.clip(torque_drive, 0.0, available) - torque_regen
-    # all motors' shaft power: torque x speed, speed = pos x max_speed / top
-    shaft_scale = (d.motor_count * max_speed / top)[:, None]
-    torque_pos = torque * pos
-    shaft = torque_pos * shaft_scale
+    shaft = motor_physics.shaft_power(torque, speed, count)
 
-    # 4. motor losses from the catalogue model
-    efficiency = _efficiency(motors, k, pos, torque, torque_pos)
+    # 4. motor losses from the catalogue model: on the power-fraction grid when every motor of
+    #    the chunk has a power-only model, else on the (speed, torque) grid
+    if not motors.has_map[k].any():
+        efficiency = motor_physics.efficiency_from_power_grid(
+            shaft, motors.peak_power, motors.power_efficiency, motors.power_slope, k, count
+        )
+    else:
+        efficiency = motor_physics.efficiency_from_uniform_map(
+            speed, torque, motors.max_speed, motors.peak_torque, motors.efficiency, k
+        )
     fixed = d.motor_efficiency
     if not np.isnan(fixed).all():
         efficiency = np.where(np.isnan(fixed)[:, None], efficiency, fixed[:, None])
-    electrical = np.where(driving, shaft / efficiency, shaft * efficiency)
+    electrical = motor_physics.electrical_power(shaft, efficiency)
     aux = _per(d.auxiliary_power)
 
     if packs is not None and cells is not None:
         c = packs.cell
-        series = packs.series[:, None]
-        resistance = (cells.resistance[c] * packs.series / packs.parallel)[:, None]
-        v_start = series * _ocv(cells, c, packs.soc_start)[:, None]
-        # the pack's charge limit caps regeneration: the friction brakes take the rest
-        i_charge = (packs.parallel * cells.max_charge_current[c])[:, None]
-        charge_limit = v_start * i_charge + resistance * i_charge**2 + aux
-        over = -electrical > charge_limit
+        n_par = packs.parallel[:, None]
+        resistance = battery.pack_resistance(cells.resistance[c], packs.series, packs.parallel)
+        resistance = resistance[:, None]
+        v_start = battery.pack_voltage(
+            ocv.ocv_from_grid(packs.soc_start, cells.ocv, c), packs.series
+        )[:, None]
+        # the pack's charge limit caps regeneration: the motors may feed back what the pack
+        # takes at its charge current (a negative power) and what the auxiliaries use; the
+        # friction brakes take the rest
+        i_charge = battery.pack_current_of_cells(cells.max_charge_current[c][:, None], n_par)
+        feed_limit = battery.power_at_current(-i_charge, v_start, resistance) - aux
+        over = electrical < feed_limit
         if over.any():
-            scale = np.where(over, charge_limit / np.where(over, -electrical, 1.0), 1.0)
+            scale = np.where(over, feed_limit / np.where(over, electrical, 1.0), 1.0)
             electrical = electrical * scale
             shaft = shaft * scale
             torque = torque * scale
@@ -369,74 +388,79 @@ def _check_chunk(
         "motor_torque": torque_drive > available * (1.0 + 1e-9),
         "motor_speed": speed_over,
     }
-    rms = np.sqrt(((torque * torque) @ dt) / duration) if duration > 0 else np.zeros(n_d)
+    rms = cycle.time_rms(torque, dt, duration)
     rated = motors.rated_torque[k]
     rms_over = rms > rated * (1.0 + 1e-9)
     worst: dict[str, Array] = {"rms_torque": np.where(rms_over, rms, 0.0)}
-    motor_speed = pos * (max_speed / top)[:, None]
     worst["motor_torque"] = _extreme(violations["motor_torque"], torque_drive, largest=True)
-    worst["motor_speed"] = _extreme(speed_over, motor_speed, largest=True)
+    worst["motor_speed"] = _extreme(speed_over, speed, largest=True)
 
     pack_loss = np.zeros(n_d)
-    battery: Array | float = terminal @ dt
+    battery_energy: Array | float = terminal @ dt
     soc_end = np.full(n_d, np.nan)
     traced: dict[str, Array] = {}
     if packs is not None and cells is not None:
-        twice = 2.0 * terminal
-        four_rp = (4.0 * resistance) * terminal
-        inverse_capacity = (1.0 / (packs.parallel * cells.capacity[c]))[:, None]
-        soc_start = packs.soc_start[:, None]
+        capacity = battery.pack_capacity(cells.capacity[c], packs.parallel)
+        soc_start = packs.soc_start
         # 5. state of charge: the current at the open-circuit voltage of the cycle's mean state
         #    of charge (the charge the cycle's energy takes at the starting voltage, halved):
         #    over one cycle the voltage moves by a few per cent around that mean, and the
         #    energy and charge drawn differ from a step-by-step integration in the second
         #    order of that (parts per million on a standard cycle, a test keeps it so)
-        used = (terminal @ dt) / v_start[:, 0] * inverse_capacity[:, 0]
-        soc_mid = np.clip(packs.soc_start - 0.5 * used, 0.0, 1.0)
-        v_oc = series * _ocv(cells, c, soc_mid)[:, None]
-        current = _current(twice, four_rp, v_oc, resistance)
+        half = 0.5 * (terminal @ dt) / v_start[:, 0]
+        soc_mid = battery.state_of_charge(soc_start, half, capacity)
+        v_oc = battery.pack_voltage(ocv.ocv_from_grid(soc_mid, cells.ocv, c), packs.series)
+        v_oc = v_oc[:, None]
+        current = battery.pack_current(terminal, v_oc, resistance, saturate=True)
         drawn = np.cumsum(current * dt, axis=1)
-        soc_end = soc_start[:, 0] - drawn[:, -1] * inverse_capacity[:, 0]
-        pack_loss = resistance[:, 0] * ((current * current) @ dt)
-        battery = v_oc[:, 0] * (current @ dt)
-        low = packs.soc_low[:, None]
-        lowest = soc_start[:, 0] - np.max(drawn, axis=1) * inverse_capacity[:, 0]
+        soc_end = battery.state_of_charge(soc_start, drawn[:, -1], capacity)
+        # the Joule heat of the cycle: that of its RMS current for its duration
+        pack_loss = (
+            battery.heat_power(resistance[:, 0], cycle.time_rms(current, dt, duration)) * duration
+        )
+        # the energy from the cells: the charge drawn at the open-circuit voltage
+        battery_energy = v_oc[:, 0] * (current @ dt)
+        low = packs.soc_low
+        lowest = battery.state_of_charge(soc_start, np.max(drawn, axis=1), capacity)
         soc: Array | None = None
-        if keep or (lowest < low[:, 0] - 1e-9).any():
-            soc = soc_start - drawn * inverse_capacity
-            violations["soc"] = soc < low - 1e-9
+        if keep or (lowest < low - 1e-9).any():
+            soc = battery.state_of_charge(soc_start[:, None], drawn, capacity[:, None])
+            violations["soc"] = soc < low[:, None] - 1e-9
             worst["soc"] = _extreme(violations["soc"], soc, largest=False)
 
         # 6. limits at the lowest state of charge the range uses: the current a power needs
         #    rises with the power (up to the most the pack gives), so each current limit is a
         #    limit on the terminal power, and no square root is taken where nothing breaks
-        v_low = series * _ocv(cells, c, packs.soc_low)[:, None]
-        n_par = packs.parallel[:, None]
+        v_low = battery.pack_voltage(ocv.ocv_from_grid(low, cells.ocv, c), packs.series)
+        v_low = v_low[:, None]
         continuous = cells.max_discharge_current[c][:, None]
         pulse = cells.pulse_discharge_current[c][:, None]
-        v_room = (v_low - packs.voltage_limit[:, None] * (1.0 - 1e-9)) / resistance
-        above = terminal > _power_at(continuous * n_par * (1.0 + 1e-9), v_low, resistance)
-        current_over = terminal > _power_at(pulse * n_par * (1.0 + 1e-9), v_low, resistance)
-        voltage_under = terminal > _power_at(v_room, v_low, resistance, beyond=True)
+        # the continuous and the pulse limit, both in one call, with a relative slack of 1e-9
+        limits = battery.pack_current_of_cells(np.stack((continuous, pulse)), n_par)
+        powers = battery.power_at_current(limits * (1.0 + 1e-9), v_low, resistance)
+        above = terminal > powers[0]
+        current_over = terminal > powers[1]
+        floor = packs.voltage_limit[:, None] * (1.0 - 1e-9)
+        voltage_under = terminal > battery.power_at_terminal_voltage(floor, v_low, resistance)
         too_long = np.zeros(shape, dtype=bool)
         rows_above = np.flatnonzero(above.any(axis=1)) if above.any() else ()
         if len(rows_above):
-            held = run_time(above[rows_above], dt)
+            held = cycle.run_time(above[rows_above], dt)
             too_long[rows_above] = held > cells.pulse_duration[c[rows_above]][:, None] + 1e-9
             current_over = current_over | too_long
         violations["cell_current"] = current_over
         violations["terminal_voltage"] = voltage_under
         if keep or current_over.any() or voltage_under.any():
-            i_low = _current(twice, four_rp, v_low, resistance)
-            cell_low = i_low / n_par
-            v_terminal_low = v_low - resistance * i_low
+            i_low = battery.pack_current(terminal, v_low, resistance, saturate=True)
+            cell_low = battery.cell_current(i_low, n_par)
+            v_terminal_low = battery.terminal_voltage(v_low, resistance, i_low)
             worst["cell_current"] = _extreme(current_over, cell_low, largest=True)
             worst["terminal_voltage"] = _extreme(voltage_under, v_terminal_low, largest=False)
             if keep:
                 assert soc is not None
                 traced = {
                     "pack_current": current,
-                    "terminal_voltage": v_oc - resistance * current,
+                    "terminal_voltage": battery.terminal_voltage(v_oc, resistance, current),
                     "soc": soc,
                     "low_current": i_low,
                     "low_cell_current": cell_low,
@@ -460,10 +484,12 @@ def _check_chunk(
     shaft_total = shaft @ dt
     shaft_positive = np.maximum(shaft, 0.0) @ dt
     shaft_negative = shaft_total - shaft_positive
-    regen_wheel = -shaft_negative / d.drivetrain_efficiency
+    # what the wheels gave up for the motors' regeneration (the drivetrain losing on the way)
+    regen_wheel = -drivetrain.wheel_power(shaft_negative, d.drivetrain_efficiency, driving=False)
     # where the cycle asks more than the envelope, the wheels get what the motors deliver
     # through the drivetrain: the rest is not delivered, not a negative loss
-    shortfall = tractive_positive - d.drivetrain_efficiency * shaft_positive
+    delivered = drivetrain.wheel_power(shaft_positive, d.drivetrain_efficiency, driving=True)
+    shortfall = tractive_positive - delivered
     undelivered = np.where(shortfall > 1e-9 * np.maximum(tractive_positive, 1.0), shortfall, 0.0)
     electrical_total = electrical @ dt
     motor_input = np.maximum(electrical, 0.0) @ dt
@@ -475,19 +501,22 @@ def _check_chunk(
         def full(x: Array | float) -> Array:
             return np.broadcast_to(x, shape).astype(float)
 
-        regen_wheel_power = np.where(driving, 0.0, -shaft / d.drivetrain_efficiency[:, None])
+        taken = -drivetrain.wheel_power(shaft, eta_d, driving=False)
+        regen_wheel_power = np.where(driving, 0.0, taken)
         trace_data = Traces(
             time=full(st.end),
             speed=full(v),
-            acceleration=full(a),
+            acceleration=full(st.acceleration),
             force=full(force),
-            wheel_torque=full(force * _per(d.wheel_radius)),
-            wheel_speed=full(v / _per(d.wheel_radius)),
-            motor_speed=motor_speed,
+            wheel_torque=full(wheel_torque),
+            wheel_speed=full(wheel_speed),
+            motor_speed=speed,
             motor_torque=torque,
             demanded_torque=np.maximum(torque_drive, 0.0) * np.ones(shape),
             peak_torque=available,
-            continuous_torque=uniform_interp(motors.continuous_curve, k, pos / top),
+            continuous_torque=motor_physics.grid_torque(
+                speed, motors.max_speed, motors.continuous_curve, motors.continuous_slope, k
+            ),
             motor_efficiency=full(efficiency),
             electrical_power=electrical,
             terminal_power=full(terminal),
@@ -509,10 +538,10 @@ def _check_chunk(
         distance=st.distance,
         tractive_positive=tractive_positive,
         tractive_negative=tractive_negative,
-        drag=_flat(drag_area * (drag_term @ vdt), n_d),
-        rolling=_flat(rolling_weight * (rolling_term @ vdt), n_d),
-        grade=_flat(weight * (sin_term @ vdt), n_d),
-        inertia=_flat(inertia_mass * (a @ vdt), n_d),
+        drag=_flat(load.aero @ vdt, n_d),
+        rolling=_flat(load.rolling @ vdt, n_d),
+        grade=_flat(load.grade @ vdt, n_d),
+        inertia=_flat(load.inertia @ vdt, n_d),
         friction_brake=-tractive_negative - regen_wheel,
         drivetrain_loss=(shaft_positive - tractive_positive + undelivered)
         + (regen_wheel + shaft_negative),
@@ -523,21 +552,12 @@ def _check_chunk(
         auxiliary=np.asarray(d.auxiliary_power * duration, dtype=np.float64),
         electrical=_flat(terminal @ dt, n_d),
         pack_loss=np.asarray(pack_loss, dtype=np.float64),
-        battery=_flat(battery, n_d),
+        battery=_flat(battery_energy, n_d),
         soc_end=soc_end,
         rms_torque=np.asarray(rms, dtype=np.float64),
         rated_torque=rated,
-        peak_terminal=np.max(terminal, axis=1)
-        if np.ndim(terminal) == 2
-        else np.full(n_d, np.max(terminal)),
-        peak_charge=np.maximum(
-            -(
-                np.min(terminal, axis=1)
-                if np.ndim(terminal) == 2
-                else np.full(n_d, np.min(terminal))
-            ),
-            0.0,
-        ),
+        peak_terminal=np.max(terminal, axis=1),
+        peak_charge=np.maximum(-np.min(terminal, axis=1), 0.0),
         violation_steps=counts,
         worst=worst,
         traces=trace_data,
@@ -553,69 +573,3 @@ def _extreme(mask: NDArray[np.bool_], values: Array, *, largest: bool) -> Array:
         return np.asarray(np.max(np.where(mask, values, -np.inf), axis=1), dtype=np.float64)
     found = np.min(np.where(mask, values, np.inf), axis=1)
     return np.asarray(np.where(np.isfinite(found), found, 0.0), dtype=np.float64)
-
-
-def _efficiency(
-    motors: MotorArrays,
-    k: NDArray[np.intp],
-    pos: Array,
-    torque: Array,
-    torque_pos: Array,
-) -> Array:
-    """Each design's motor efficiency at its operating points: on the power-fraction grid when
-    every motor of the chunk has a power-only model, else on the (speed, torque) grid.
-
-    ``pos`` is the position on the envelope's speed grid; ``torque_pos`` torque times it."""
-    if not motors.has_map[k].any():
-        # |P| / P_peak on the power grid, P = T w = T pos max_speed / top
-        top = POWER_GRID - 1
-        scale = motors.max_speed[k] / (TORQUE_GRID - 1) * top / motors.peak_power[k]
-        power_pos = np.minimum(np.abs(torque_pos) * scale[:, None], top)
-        j = power_pos.astype(np.intp)
-        index = j + (k * POWER_GRID)[:, None]
-        return motors.power_flat.take(index) + (power_pos - j) * motors.power_slope.take(index)
-    return uniform_bilinear(
-        motors.efficiency,
-        k,
-        pos / (TORQUE_GRID - 1),
-        np.abs(torque) / motors.peak_torque[k][:, None],
-    )
-
-
-def _ocv(cells: CellArrays, c: NDArray[np.intp], soc: Array) -> Array:
-    """Cell open-circuit voltage at states of charge (per design, or per design and step):
-    the nearest point of the fine uniform grid (half a step is 0.05 % of state of charge)."""
-    soc = np.asarray(soc, dtype=np.float64)
-    top = OCV_GRID - 1
-    pos = np.minimum(np.maximum(soc, 0.0), 1.0) * top + 0.5
-    if soc.ndim == 1:
-        return np.asarray(cells.ocv[c, pos.astype(np.intp)], dtype=np.float64)
-    index = pos.astype(np.intp) + (c * OCV_GRID)[:, None]
-    return np.asarray(cells.ocv.ravel().take(index), dtype=np.float64)
-
-
-def _power_at(
-    current: Array, open_circuit: Array, resistance: Array, *, beyond: bool = False
-) -> Array:
-    """The terminal power at which the pack current reaches ``current`` (per design), from
-    P = V_oc I - R I^2; beyond the most the pack gives (I >= V_oc / 2R) no power reaches it:
-    infinity, or with ``beyond`` the most the pack gives (a power above it cannot be
-    delivered at all). [W]"""
-    peak = open_circuit * open_circuit / (4.0 * resistance)
-    power = open_circuit * current - resistance * current * current
-    reachable = current < open_circuit / (2.0 * resistance)
-    return np.where(reachable, power, peak if beyond else np.inf)
-
-
-def _current(twice_power: Array, four_rp: Array, open_circuit: Array, resistance: Array) -> Array:
-    """Pack current for a terminal power, from P = V_oc I - R I^2
-    (:func:`evcalc.physics.battery.pack_current`, its cancellation-free root); where no
-    current delivers the power, the matched-load current V_oc / (2 R), the most the pack
-    gives. [A]
-
-    ``twice_power`` is 2 P and ``four_rp`` 4 R P, shared by the caller's three calls. Where
-    4 R P > V_oc^2 the root is taken as 0, and 2 P / V_oc then exceeds V_oc / (2 R): the
-    minimum is the matched-load current (no ``errstate`` needed, a few microseconds a call).
-    """
-    root = np.sqrt(np.maximum(open_circuit * open_circuit - four_rp, 0.0))
-    return np.minimum(twice_power / (open_circuit + root), open_circuit / (2.0 * resistance))
