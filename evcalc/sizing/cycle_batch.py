@@ -25,9 +25,12 @@ every design shares it) against a trace; per step (FASTSim / ADVISOR step arithm
    open-circuit-voltage curve at the state of charge (:func:`evcalc.physics.ocv.ocv_from_grid`);
 5. the state of charge from the charge drawn, starting full. The current depends on the
    state of charge through :math:`V_{oc}`: the check takes :math:`V_{oc}` at the cycle's
-   mean state of charge for the whole cycle (over one cycle it moves by a few per cent around
-   that mean, so the energy and charge drawn differ from an exact step-by-step integration
-   in the second order of that: parts per million on a standard cycle);
+   mean state of charge for the whole cycle. Each step's current is then off by at most the
+   ratio of the cycle's highest to lowest :math:`V_{oc}` (a few per cent); against a
+   step-by-step integration the energy from the cells differs by tens of parts per million
+   on a standard cycle (at a given terminal power only the pack's losses depend on
+   :math:`V_{oc}`), the charge drawn by up to a few tenths of a per cent where a cycle draws
+   most of it at one end (WLTC's last phase), both held by tests;
 6. the pack's current and voltage limits are judged at the lowest state of charge the range
    uses (where the usable energy runs out): there the open-circuit voltage is lowest, so the
    current for a given power is highest and the terminal voltage lowest. A design that meets
@@ -403,10 +406,10 @@ def _check_chunk(
         capacity = battery.pack_capacity(cells.capacity[c], packs.parallel)
         soc_start = packs.soc_start
         # 5. state of charge: the current at the open-circuit voltage of the cycle's mean state
-        #    of charge (the charge the cycle's energy takes at the starting voltage, halved):
-        #    over one cycle the voltage moves by a few per cent around that mean, and the
-        #    energy and charge drawn differ from a step-by-step integration in the second
-        #    order of that (parts per million on a standard cycle, a test keeps it so)
+        #    of charge (the charge the cycle's energy takes at the starting voltage, halved),
+        #    one voltage for the whole cycle so that the current is one array operation: the
+        #    energy from the cells stays within tens of parts per million of a step-by-step
+        #    integration on a standard cycle (tests/sizing/test_cycle_batch.py)
         half = 0.5 * (terminal @ dt) / v_start[:, 0]
         soc_mid = battery.state_of_charge(soc_start, half, capacity)
         v_oc = battery.pack_voltage(ocv.ocv_from_grid(soc_mid, cells.ocv, c), packs.series)

@@ -3,17 +3,29 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from types import ModuleType
+from typing import Any
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from evcalc.catalogue.arrays import cell_arrays, motor_arrays
+from evcalc.catalogue.arrays import CellArrays, MotorArrays, cell_arrays, motor_arrays
 from evcalc.catalogue.loader import load_catalogue
-from evcalc.physics import battery as bp
+from evcalc.catalogue.models import EfficiencyMap, MotorEntry
+from evcalc.cycles import builtin_cycle
+from evcalc.physics import battery, cycle, drivetrain, ocv, roadload
+from evcalc.physics import motor as motor_physics
 from evcalc.physics.cycle import steps
-from evcalc.sizing.cycle_batch import DesignBatch, PackBatch, check_batch
+from evcalc.sizing.cycle_batch import (
+    SPEED_TOLERANCE,
+    BatchResult,
+    DesignBatch,
+    PackBatch,
+    check_batch,
+)
 
 CATALOGUE = load_catalogue()
 MOTOR = CATALOGUE.motor("nissan-leaf-em57-110kw")
@@ -61,80 +73,244 @@ def city_trace(seconds: int = 120) -> tuple[np.ndarray, np.ndarray]:
     return t, v
 
 
-def loop_check(t: np.ndarray, v: np.ndarray, grade: np.ndarray, p: dict[str, float]) -> dict:
-    """A plain per-step loop over the same physics, with the catalogue's exact models and an
-    exact step-by-step state of charge (the SOC of step i from the charge drawn before it)."""
-    soc_grid, volts = CELL.ocv_curve()
-    series, parallel = p["series"], p["parallel"]
-    capacity = parallel * CELL.capacity
-    resistance = CELL.dc_resistance * series / parallel
-    soc = 1.0
-    out = {"battery": 0.0, "electrical": 0.0, "drag": 0.0, "friction": 0.0, "soc": []}
-    rotor = (MOTOR.rotor_inertia or 0.0) * p["gear_ratio"] ** 2 / p["wheel_radius"] ** 2
-    for i in range(1, len(t)):
-        dt = t[i] - t[i - 1]
-        speed = 0.5 * (v[i] + v[i - 1])
-        acc = (v[i] - v[i - 1]) / dt
-        th = math.atan(grade[i])
-        if speed > 0:
-            f_roll = p["mass"] * p["gravity"] * 0.018 * math.cos(th) * (1 + (speed / 38.73) ** 2)
-            f_drag = p["drag_area"] * speed * speed
-            force = (
-                (p["effective_mass"] + rotor) * acc
-                + p["mass"] * p["gravity"] * math.sin(th)
-                + f_roll
-                + f_drag
+def loop_check(
+    t: np.ndarray,
+    v: np.ndarray,
+    grade: np.ndarray,
+    d: DesignBatch,
+    motors: MotorArrays,
+    pack: PackBatch,
+    cells: CellArrays,
+) -> dict[str, Any]:
+    """The cycle check of one design as a plain loop over the steps, calling the physics
+    functions the kernel composes on one step at a time, the state of charge carried from step
+    to step. Figures with the kernel's names (traces as lists); the pack's twice: under "mean"
+    with the open-circuit voltage of the cycle's mean state of charge at every step (the
+    kernel's method), under "each" with the voltage at each step's own state of charge."""
+    f = {name: float(getattr(d, name)[0]) for name in DesignBatch._fields if name != "motor"}
+    row, c = d.motor, pack.cell
+    i, r, eta_d, n = (
+        f["gear_ratio"],
+        f["wheel_radius"],
+        f["drivetrain_efficiency"],
+        f["motor_count"],
+    )
+    share = f["regen"] * float(motors.regenerative[row[0]])
+    m_eff = roadload.effective_mass(
+        f["effective_mass"],
+        wheel_radius=r,
+        rotor_inertia=float(motors.rotor_inertia[row[0]]),
+        gear_ratio=i,
+        motor_count=n,
+    )
+    series, parallel = float(pack.series[0]), float(pack.parallel[0])
+    resistance = float(battery.pack_resistance(float(cells.resistance[c[0]]), series, parallel))
+    capacity = float(battery.pack_capacity(float(cells.capacity[c[0]]), parallel))
+
+    def open_circuit(soc: float) -> float:
+        return float(battery.pack_voltage(ocv.ocv_from_grid([soc], cells.ocv, c)[0], series))
+
+    v_start = open_circuit(float(pack.soc_start[0]))
+    v_low = open_circuit(float(pack.soc_low[0]))
+    charge_current = float(battery.pack_current_of_cells(cells.max_charge_current[c[0]], parallel))
+    feed_limit = float(battery.power_at_current(-charge_current, v_start, resistance))
+    aux = f["auxiliary_power"]
+    out: dict[str, Any] = {"low_cell_current": [], "low_terminal_voltage": [], "terminal": []}
+    sums = dict.fromkeys(("electrical", "drag", "friction_brake", "torque_squared"), 0.0)
+    out["motor_torque_steps"] = out["cell_current_steps"] = out["terminal_voltage_steps"] = 0
+    continuous = float(cells.max_discharge_current[c[0]])
+    pulse = float(cells.pulse_discharge_current[c[0]])
+    duration = float(cells.pulse_duration[c[0]])
+    held = 0.0  # how long the cells have been above their continuous limit
+    floor = float(pack.voltage_limit[0]) * (1 - 1e-9)
+    most = float(battery.max_power(v_low, resistance))
+    dts = np.diff(t)
+    # the vehicle and the motors, step by step, up to the pack terminals
+    for k in range(1, len(t)):
+        dt = dts[k - 1]
+        speed = 0.5 * (v[k] + v[k - 1])
+        force = aero = 0.0
+        if speed > 0.0:  # a stopped vehicle needs no force: its brakes hold it
+            load = roadload.road_load(
+                mass=f["mass"],
+                effective_mass=m_eff,
+                speed=speed,
+                acceleration=(v[k] - v[k - 1]) / dt,
+                angle=roadload.slope_angle(grade[k]),
+                f0=f["rolling_resistance"],
+                reference_speed=f["rolling_reference_speed"],
+                drag_constant=f["drag_area"],
+                wind_speed=f["wind_speed"],
+                gravity=f["gravity"],
+            )
+            force, aero = float(load.total), float(load.aero)
+        w = float(drivetrain.motor_speed(drivetrain.wheel_speed(speed, r), i))
+        available = float(
+            motor_physics.grid_torque(
+                [[w]], motors.max_speed, motors.peak_curve, motors.peak_slope, row
+            )[0, 0]
+        )
+        if w > float(motors.max_speed[row[0]]) * (1 + SPEED_TOLERANCE):
+            available = 0.0
+        wheel = float(drivetrain.wheel_torque(force, r))
+        if force > 0.0:
+            asked = float(drivetrain.motor_torque(wheel, i, eta_d, n))
+            out["motor_torque_steps"] += asked > available * (1 + 1e-9)
+            torque = min(asked, available)
+        else:  # the motors take their share of the braking, within their envelope
+            torque = -min(-float(drivetrain.motor_torque(share * wheel, i, eta_d, n)), available)
+        shaft = float(motor_physics.shaft_power(torque, w, n))
+        if motors.has_map[row[0]]:
+            eta = motor_physics.efficiency_from_uniform_map(
+                [[w]], [[torque]], motors.max_speed, motors.peak_torque, motors.efficiency, row
             )
         else:
-            force = f_drag = 0.0
-        w = speed / p["wheel_radius"] * p["gear_ratio"]
-        available = float(MOTOR.peak_torque_at(w))
-        eta_d = p["drivetrain_efficiency"]
-        if force > 0:
-            torque = force * p["wheel_radius"] / (p["gear_ratio"] * eta_d)
-            eta = float(MOTOR.efficiency_at(w, torque))
-            electrical = torque * w / eta
-        else:
-            torque = min(
-                -force * p["regen"] * p["wheel_radius"] * eta_d / p["gear_ratio"], available
+            eta = motor_physics.efficiency_from_power_grid(
+                [[shaft]], motors.peak_power, motors.power_efficiency, motors.power_slope, row, n
             )
-            eta = float(MOTOR.efficiency_at(w, torque))
-            electrical = -torque * w * eta
-            out["friction"] += (-force * speed - torque * w / eta_d) * dt
-        terminal = electrical + p["auxiliary_power"]
-        v_oc = series * float(np.interp(soc, soc_grid, volts))
-        current = float(bp.pack_current(terminal, v_oc, resistance))
-        out["battery"] += v_oc * current * dt
-        out["electrical"] += terminal * dt
-        out["drag"] += f_drag * speed * dt
-        soc -= current * dt / capacity
-        out["soc"].append(soc)
+        electrical = float(motor_physics.electrical_power(shaft, float(eta[0, 0])))
+        # the pack's charge limit; the friction brakes take the rest
+        if electrical < feed_limit - aux:
+            scale = (feed_limit - aux) / electrical
+            electrical, shaft, torque = electrical * scale, shaft * scale, torque * scale
+        terminal = electrical + aux
+        # the limits at the end of the usable range, judged on the current and the voltage
+        i_low = float(battery.pack_current(terminal, v_low, resistance, saturate=True))
+        cell = float(battery.cell_current(i_low, parallel))
+        sag = float(battery.terminal_voltage(v_low, resistance, i_low))
+        above = cell > continuous * (1 + 1e-9)
+        held = held + dt if above else 0.0
+        out["cell_current_steps"] += cell > pulse * (1 + 1e-9) or held > duration + 1e-9
+        out["terminal_voltage_steps"] += sag < floor or terminal > most  # or not deliverable
+        out["low_cell_current"].append(cell)
+        out["low_terminal_voltage"].append(sag)
+        if force <= 0.0:
+            taken = float(drivetrain.wheel_power(shaft, eta_d))  # what the wheels gave the motors
+            sums["friction_brake"] += (-force * speed + taken) * dt
+        out["terminal"].append(terminal)
+        sums["electrical"] += terminal * dt
+        sums["drag"] += aero * speed * dt
+        sums["torque_squared"] += torque * torque * dt
+    out.update(sums)
+    out["rms_torque"] = math.sqrt(sums["torque_squared"] / (t[-1] - t[0]))
+    # the pack, step by step: the kernel's voltage (that of the state of charge half the
+    # cycle's energy at the starting voltage leaves), and each step's own
+    soc_start = float(pack.soc_start[0])
+    soc_mid = float(
+        battery.state_of_charge(soc_start, 0.5 * sums["electrical"] / v_start, capacity)
+    )
+    for method in ("mean", "each"):
+        soc = soc_start
+        figures: dict[str, Any] = {"battery": 0.0, "pack_loss": 0.0, "soc": [], "v_oc": []}
+        for terminal, dt in zip(out["terminal"], dts, strict=True):
+            v_oc = open_circuit(soc_mid if method == "mean" else soc)
+            current = float(battery.pack_current(terminal, v_oc, resistance, saturate=True))
+            figures["battery"] += v_oc * current * dt
+            figures["pack_loss"] += float(battery.heat_power(resistance, current)) * dt
+            soc = float(battery.state_of_charge(soc, current * dt, capacity))
+            figures["soc"].append(soc)
+            figures["v_oc"].append(v_oc)
+        out[method] = figures
     return out
 
 
-def test_vectorised_check_equals_a_plain_loop() -> None:
-    # the loop uses the catalogue's exact envelope and efficiency; the batch reads them on
-    # shared grids (257 speeds, 257 power fractions) and the OCV on 1001 points, hence 1e-3
+def grid_motor() -> MotorEntry:
+    """The Leaf motor with an efficiency map over (speed, torque) and a rotor inertia: the
+    kernel's other efficiency path and the rotors' share of the inertia."""
+    w, top = MOTOR.max_speed, MOTOR.peak_torque
+    return MOTOR.model_copy(
+        update={
+            "id": "leaf-with-a-map",
+            "rotor_inertia": 0.06,
+            "efficiency": EfficiencyMap(
+                speed=(0.0, 0.3 * w, 0.7 * w, w),
+                torque=(0.0, 0.4 * top, top),
+                efficiency=(
+                    (0.70, 0.80, 0.75),
+                    (0.85, 0.94, 0.90),
+                    (0.88, 0.95, 0.91),
+                    (0.86, 0.92, 0.89),
+                ),
+            ),
+        }
+    )
+
+
+ORACLE_CASES = {
+    # the city car up and down a 4 % grade, 60 % of the braking through the motor
+    "city car on a grade": ({"regen": 0.6}, {}, MOTOR),
+    # six strings: regeneration meets the cells' charge limit, and at the end of the range the
+    # currents break the cells' limits and the terminal sags below the controller's minimum
+    "a small pack": ({}, {"parallel": 6}, MOTOR),
+    # two motors with an efficiency map and rotors, in a head wind, constant rolling resistance
+    "a map and rotors": (
+        {
+            "motor_count": 2.0,
+            "gear_ratio": 6.0,
+            "wind_speed": 3.0,
+            "rolling_reference_speed": math.inf,
+        },
+        {},
+        None,
+    ),
+}
+
+
+@pytest.mark.parametrize("case", ORACLE_CASES)
+def test_vectorised_check_equals_a_plain_loop(case: str) -> None:
+    changes, pack_changes, motor = ORACLE_CASES[case]
     t, v = city_trace()
     grade = np.where((t > 60) & (t < 100), 0.04, 0.0)
-    d = designs(regen=0.6)
-    result = check_batch(
-        steps(t, v, grade),
-        d,
-        motor_arrays([MOTOR]),
-        packs(),
-        cell_arrays([CELL]),
-        traces=True,
-    )
-    params = {f: float(getattr(d, f)[0]) for f in DesignBatch._fields if f != "motor"}
-    params.update(series=96, parallel=30)
-    ref = loop_check(t, v, grade, params)
-    assert result.electrical[0] == pytest.approx(ref["electrical"], rel=1e-3)
-    assert result.battery[0] == pytest.approx(ref["battery"], rel=1e-3)
-    assert result.drag[0] == pytest.approx(ref["drag"], rel=1e-9)
-    assert result.friction_brake[0] == pytest.approx(ref["friction"], rel=1e-3)
+    d = designs(**changes)
+    motors = motor_arrays([motor if motor is not None else grid_motor()])
+    p, cells = packs(**pack_changes), cell_arrays([CELL])
+    result = check_batch(steps(t, v, grade), d, motors, p, cells, traces=True)
+    ref = loop_check(t, v, grade, d, motors, p, cells)
     assert result.traces is not None
-    np.testing.assert_allclose(result.traces.soc[0], ref["soc"], rtol=1e-4)
+    # the same physics step by step, the same method for the pack: equal to the rounding of
+    # the sums (the kernel sums by dot products, the loop one step after another)
+    for name in ("electrical", "drag", "rms_torque"):
+        assert getattr(result, name)[0] == pytest.approx(ref[name], rel=1e-12), name
+    # with all the braking through the motors the friction brakes' energy is a rounding of 0
+    braking = -float(result.tractive_negative[0])
+    assert result.friction_brake[0] == pytest.approx(
+        ref["friction_brake"], rel=1e-12, abs=1e-12 * braking
+    )
+    for name in ("battery", "pack_loss"):
+        assert getattr(result, name)[0] == pytest.approx(ref["mean"][name], rel=1e-12), name
+    np.testing.assert_allclose(result.traces.soc[0], ref["mean"]["soc"], rtol=0, atol=1e-12)
+    for kind in ("motor_torque", "cell_current", "terminal_voltage"):
+        assert result.violation_steps[kind][0] == ref[f"{kind}_steps"], kind
+    broken = {kind for kind, count in result.violation_steps.items() if count[0]}
+    assert broken == ({"cell_current", "terminal_voltage"} if case == "a small pack" else set())
+    for name in ("low_cell_current", "low_terminal_voltage"):
+        np.testing.assert_allclose(getattr(result.traces, name)[0], ref[name], rtol=1e-12)
+    # against each step's own open-circuit voltage: the kernel's one voltage lies within the
+    # cycle's range of them, so each current (about P / V_oc) is off by at most that range's
+    # ratio q, the charge drawn so far by q times it, and the heat I^2 R, the only part of
+    # the cells' energy that depends on V_oc at a given terminal power, by (1 + q)^2 - 1
+    each = ref["each"]
+    q = max(each["v_oc"]) / min(each["v_oc"]) - 1.0
+    drawn = 1.0 - np.array(each["soc"])
+    assert np.max(np.abs(result.traces.soc[0] - each["soc"])) <= q * np.max(np.abs(drawn))
+    heat = ((1.0 + q) ** 2 - 1.0) * each["pack_loss"]
+    assert abs(result.battery[0] - each["battery"]) <= heat
+
+
+def test_one_voltage_for_the_cycle_is_close_on_a_standard_cycle() -> None:
+    # the kernel's open-circuit voltage for the whole cycle against each step's own, the city
+    # car on WLTC class 3b (17 % of its charge): the energy from the cells differs by tens of
+    # parts per million (the heat's share, 4 %, times the first-order error the one voltage
+    # leaves in it), the charge drawn by a few tenths of a per cent (WLTC draws most of it in
+    # its last, fast phase, at the lowest voltages)
+    wltc = builtin_cycle("wltc3b")
+    d, p = designs(), packs()
+    motors, cells = motor_arrays([MOTOR]), cell_arrays([CELL])
+    result = check_batch(steps(wltc.time, wltc.speed, wltc.grade), d, motors, p, cells)
+    each = loop_check(wltc.time, wltc.speed, wltc.grade, d, motors, p, cells)["each"]
+    assert result.battery[0] == pytest.approx(each["battery"], rel=1e-4)
+    used = 1.0 - each["soc"][-1]
+    assert 1.0 - result.soc_end[0] == pytest.approx(used, rel=5e-3)
 
 
 def test_a_design_alone_equals_the_same_design_in_a_mixed_batch() -> None:
@@ -298,3 +474,103 @@ def test_a_batch_shared_among_processes_equals_one_checked_in_process() -> None:
     np.testing.assert_allclose(there.soc_end, here.soc_end, rtol=1e-12)
     for kind in here.violation_steps:
         np.testing.assert_array_equal(there.violation_steps[kind], here.violation_steps[kind])
+
+
+def _launch() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """0 to 20 m/s in 20 s, then 40 s at 20 m/s, up a 3 % grade: every part of the road load
+    does work (the inertia's too: the trace ends moving), and no step brakes."""
+    t = np.arange(61.0)
+    return t, np.interp(t, [0.0, 20.0, 60.0], [0.0, 20.0, 20.0]), np.full_like(t, 0.03)
+
+
+def _electrical_without_auxiliary(r: BatchResult) -> float:
+    return float(r.electrical[0] - r.auxiliary[0])
+
+
+# (module, function, factor on its result, figure of the check, what the figure becomes:
+# a ratio, or None for "differs")
+REACHES: list[tuple[ModuleType, str, float, Callable[[BatchResult], float], float | None]] = [
+    (roadload, "inertia_force", 1.1, lambda r: float(r.inertia[0]), 1.1),
+    (roadload, "grade_force", 1.1, lambda r: float(r.grade[0]), 1.1),
+    (roadload, "rolling_force", 1.1, lambda r: float(r.rolling[0]), 1.1),
+    (roadload, "drag_force", 1.1, lambda r: float(r.drag[0]), 1.1),
+    (drivetrain, "wheel_torque", 1.01, lambda r: float(r.rms_torque[0]), 1.01),
+    (drivetrain, "motor_torque", 1.01, lambda r: float(r.rms_torque[0]), 1.01),
+    (drivetrain, "wheel_speed", 1.01, lambda r: float(np.max(r.traces.motor_speed)), 1.01),  # type: ignore[union-attr]
+    (drivetrain, "motor_speed", 1.01, lambda r: float(np.max(r.traces.motor_speed)), 1.01),  # type: ignore[union-attr]
+    # no step brakes: the wheel side of the drivetrain shows in what the motors' shaft energy
+    # delivers to the wheels (less of it: a shortfall, no longer a loss)
+    (drivetrain, "wheel_power", 0.9, lambda r: float(r.drivetrain_loss[0]), None),
+    (
+        motor_physics,
+        "grid_torque",
+        0.1,
+        lambda r: float(r.violation_steps["motor_torque"][0]),
+        None,
+    ),
+    (motor_physics, "shaft_power", 1.1, _electrical_without_auxiliary, None),
+    (motor_physics, "efficiency_from_power_grid", 0.9, _electrical_without_auxiliary, 1 / 0.9),
+    (motor_physics, "electrical_power", 1.1, _electrical_without_auxiliary, 1.1),
+    (battery, "pack_current", 1.1, lambda r: float(r.battery[0]), 1.1),
+    (battery, "heat_power", 2.0, lambda r: float(r.pack_loss[0]), 2.0),
+    (battery, "pack_resistance", 2.0, lambda r: float(r.pack_loss[0]), None),
+    (battery, "pack_voltage", 1.01, lambda r: float(r.pack_loss[0]), None),
+    (battery, "pack_capacity", 2.0, lambda r: float(r.soc_end[0]), None),
+    (battery, "state_of_charge", 0.99, lambda r: float(r.soc_end[0]), None),
+    (battery, "power_at_current", 0.0, lambda r: float(r.violation_steps["cell_current"][0]), None),
+    (
+        battery,
+        "power_at_terminal_voltage",
+        0.0,
+        lambda r: float(r.violation_steps["terminal_voltage"][0]),
+        None,
+    ),
+    (ocv, "ocv_from_grid", 1.01, lambda r: float(r.pack_loss[0]), None),
+    (cycle, "time_rms", 1.1, lambda r: float(r.rms_torque[0]), 1.1),
+    # with the map motor (rotors, an efficiency map)
+    (roadload, "effective_mass", 1.1, lambda r: float(r.inertia[0]), 1.1),
+    (motor_physics, "efficiency_from_uniform_map", 0.9, _electrical_without_auxiliary, 1 / 0.9),
+]
+MAP_MOTOR_FOR = {"effective_mass", "efficiency_from_uniform_map"}
+
+
+@pytest.mark.parametrize(
+    ("module", "name", "factor", "figure", "ratio"),
+    REACHES,
+    ids=[f"{m.__name__.rsplit('.', 1)[-1]}.{n}" for m, n, *_ in REACHES],
+)
+def test_a_change_in_the_physics_reaches_the_cycle_check(
+    monkeypatch: pytest.MonkeyPatch,
+    module: ModuleType,
+    name: str,
+    factor: float,
+    figure: Callable[[BatchResult], float],
+    ratio: float | None,
+) -> None:
+    # the kernel composes the physics functions: scaled there, the check's figures follow
+    # (a copy of the physics inside the kernel would leave them as they were)
+    t, v, grade = _launch()
+
+    def check() -> BatchResult:
+        return check_batch(
+            steps(t, v, grade),
+            designs(),
+            motor_arrays([grid_motor() if name in MAP_MOTOR_FOR else MOTOR]),
+            packs(),
+            cell_arrays([CELL]),
+            traces=True,
+            workers=1,
+        )
+
+    before = figure(check())
+    original = getattr(module, name)
+
+    def scaled(*args: Any, **kwargs: Any) -> Any:
+        return original(*args, **kwargs) * factor
+
+    monkeypatch.setattr(module, name, scaled)
+    after = figure(check())
+    if ratio is None:
+        assert not math.isclose(after, before, rel_tol=1e-6, abs_tol=1e-9)
+    else:
+        assert after == pytest.approx(ratio * before, rel=1e-9)
