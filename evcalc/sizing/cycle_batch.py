@@ -347,7 +347,7 @@ def _check_chunk(
     torque_regen = np.minimum(np.maximum(braking, 0.0), available)
     # what the motors deliver: never more than their envelope (where the cycle asks more, the
     # step is a violation and the energy is what the envelope gives)
-    torque = np.clip(torque_drive, 0.0, available) - torque_regen
+    torque = np.minimum(np.maximum(torque_drive, 0.0), available) - torque_regen
     shaft = motor_physics.shaft_power(torque, speed, count)
 
     # 4. motor losses from the catalogue model: on the power-fraction grid when every motor of
@@ -399,7 +399,8 @@ def _check_chunk(
     worst["motor_speed"] = _extreme(speed_over, speed, largest=True)
 
     pack_loss = np.zeros(n_d)
-    battery_energy: Array | float = terminal @ dt
+    terminal_energy = terminal @ dt
+    battery_energy: Array | float = terminal_energy
     soc_end = np.full(n_d, np.nan)
     traced: dict[str, Array] = {}
     if packs is not None and cells is not None:
@@ -410,7 +411,7 @@ def _check_chunk(
         #    one voltage for the whole cycle so that the current is one array operation: the
         #    energy from the cells stays within tens of parts per million of a step-by-step
         #    integration on a standard cycle (tests/sizing/test_cycle_batch.py)
-        half = 0.5 * (terminal @ dt) / v_start[:, 0]
+        half = 0.5 * terminal_energy / v_start[:, 0]
         soc_mid = battery.state_of_charge(soc_start, half, capacity)
         v_oc = battery.pack_voltage(ocv.ocv_from_grid(soc_mid, cells.ocv, c), packs.series)
         v_oc = v_oc[:, None]
@@ -477,8 +478,10 @@ def _check_chunk(
     }
     counts["rms_torque"] = np.where(rms_over, len(dt), 0)
     for kind in KINDS:
-        counts.setdefault(kind, np.zeros(n_d, dtype=np.intp))
-        worst.setdefault(kind, np.zeros(n_d))
+        if kind not in counts:
+            counts[kind] = none
+        if kind not in worst:
+            worst[kind] = np.zeros(n_d)
 
     # energies from a few sums: the braking split and the losses follow from the signs
     positive = np.maximum(wheel_power, 0.0) @ dt
@@ -553,7 +556,7 @@ def _check_chunk(
         motor_input=motor_input,
         regen=motor_input - electrical_total,
         auxiliary=np.asarray(d.auxiliary_power * duration, dtype=np.float64),
-        electrical=_flat(terminal @ dt, n_d),
+        electrical=_flat(terminal_energy, n_d),
         pack_loss=np.asarray(pack_loss, dtype=np.float64),
         battery=_flat(battery_energy, n_d),
         soc_end=soc_end,
