@@ -80,6 +80,8 @@ def _here(
 ) -> R:
     """The batch checked in chunks of ``size`` designs in this process (also a worker's share
     in its process)."""
+    if designs <= size:  # one chunk: the records as they are, no slice of every field
+        return check(shared, rows, keep)
     parts = [
         check(shared, rows_of(rows, slice(start, start + size)), keep)
         for start in range(0, designs, size)
