@@ -285,6 +285,28 @@ def aero_force(
     return drag_force(speed, k, wind_speed)
 
 
+def tractive_power(force: ArrayLike, speed: ArrayLike) -> Array:
+    """Power of the tractive force at the wheels, P = F v.
+
+    Parameters
+    ----------
+    force : array_like
+        Tractive force at the tyre contacts, positive when driving. [N]
+    speed : array_like
+        Vehicle speed. [m/s]
+
+    Returns
+    -------
+    ndarray
+        Power the wheels deliver to the road, negative when braking. [W]
+
+    Notes
+    -----
+    P = F v, the power of the road load (lecture [1], "Power requirements").
+    """
+    return f64(f64(force) * f64(speed))
+
+
 def rotor_equivalent_mass(
     inertia: ArrayLike, gear_ratio: ArrayLike, wheel_radius: ArrayLike, count: ArrayLike = 1
 ) -> Array:

@@ -320,7 +320,7 @@ def _check_chunk(
         gravity=_per(d.gravity),
     )
     force = np.where(v > 0.0, load.total, 0.0)
-    wheel_power = force * v
+    wheel_power = roadload.tractive_power(force, v)
     driving = force > 0.0
 
     # 2. motors: speed through the ratio, and the peak envelope there

@@ -235,6 +235,12 @@ def test_rotor_equivalent_mass_by_hand() -> None:
     assert total == pytest.approx(1000.0 + masses, rel=1e-12)
 
 
+def test_tractive_power_by_hand() -> None:
+    # the lecture's 1122.56 N at 1 m/s is 1122.56 W; braking with 800 N at 20 m/s, -16 kW
+    assert float(roadload.tractive_power(1122.56, 1.0)) == pytest.approx(1122.56, rel=1e-12)
+    assert float(roadload.tractive_power(-800.0, 20.0)) == pytest.approx(-16e3, rel=1e-12)
+
+
 def test_inertia_force_by_hand() -> None:
     # 1550 kg (rotating parts in) at 0.4 m/s^2: 620 N; braking at 1 m/s^2: -1550 N
     assert float(roadload.inertia_force(1550.0, 0.4)) == pytest.approx(620.0, rel=1e-12)

@@ -494,6 +494,7 @@ REACHES: list[tuple[ModuleType, str, float, Callable[[BatchResult], float], floa
     (roadload, "grade_force", 1.1, lambda r: float(r.grade[0]), 1.1),
     (roadload, "rolling_force", 1.1, lambda r: float(r.rolling[0]), 1.1),
     (roadload, "drag_force", 1.1, lambda r: float(r.drag[0]), 1.1),
+    (roadload, "tractive_power", 1.1, lambda r: float(r.tractive_positive[0]), 1.1),
     (drivetrain, "wheel_torque", 1.01, lambda r: float(r.rms_torque[0]), 1.01),
     (drivetrain, "motor_torque", 1.01, lambda r: float(r.rms_torque[0]), 1.01),
     (drivetrain, "wheel_speed", 1.01, lambda r: float(np.max(r.traces.motor_speed)), 1.01),  # type: ignore[union-attr]
