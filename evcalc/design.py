@@ -1,9 +1,10 @@
-"""The design records that pass through the steps: frozen, updated with :func:`replace`.
+"""The design record that passes through the steps: frozen, updated with :func:`replace`.
 
-A :class:`Powertrain` is the motor (a catalogue entry), how many share the driven axles and
-the gear ratio; the storage is any :class:`evcalc.storage.Storage` (a cell pack today). A
-:class:`Design` is what the pipeline found for one spec, step by step: each step returns the
-design with its results and findings (:meth:`Design.with_step`).
+A :class:`Design` is what the pipeline found for one spec, step by step: each step returns the
+design with its results and findings (:meth:`Design.with_step`). It holds the steps' results
+(so it sits after ``evcalc.sizing``, and the rules that judge it after it); its parts that the
+steps take are records below them: the :class:`~evcalc.powertrain.Powertrain` and the
+:class:`~evcalc.storage.Storage` (a cell pack today).
 """
 
 from __future__ import annotations
@@ -13,29 +14,20 @@ from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 from evcalc.findings import Finding, messages, violations
+from evcalc.powertrain import Powertrain
 
 if TYPE_CHECKING:
-    from evcalc.catalogue.models import MotorEntry
     from evcalc.cycles import Cycle
+    from evcalc.rule_set import RuleReport
     from evcalc.sizing.cycle_check import CycleCheck
     from evcalc.sizing.demand import Demand
     from evcalc.sizing.motor_fit import Performance
     from evcalc.sizing.motor_select import MotorChoice
     from evcalc.sizing.pack import Pack
-    from evcalc.sizing.rules import RuleReport
     from evcalc.sizing.stability import Margin, Stability
     from evcalc.spec import Spec
 
 __all__ = ["Design", "Powertrain"]
-
-
-@dataclass(frozen=True)
-class Powertrain:
-    """``count`` identical motors through one gear ratio (motor speed / wheel speed)."""
-
-    motor: MotorEntry
-    count: int
-    ratio: float
 
 
 @dataclass(frozen=True)

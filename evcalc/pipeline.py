@@ -76,7 +76,7 @@ def run(
     """Run the pipeline through the steps named in ``steps``; their verdicts count.
 
     The design is sized on the spec's ``requirements.cycle``, and the design rules
-    (:mod:`evcalc.sizing.rules`) judged on what the steps found; ``cycle`` (a library name or
+    (:mod:`evcalc.rules`) judged on what the steps found; ``cycle`` (a library name or
     a CSV file relative to the working folder) is another cycle to check the sized design on,
     whose verdict then counts instead. With ``battery.pack_in_curb_mass = false`` the sized
     pack's mass is added to the vehicle and everything is sized again, until the pack mass
@@ -92,7 +92,7 @@ def run(
     design = _sized(spec, spec_file, steps, extra_catalogues, drive_cycle)
     if other is not None and "cycle" in steps and design.cycle is not None:
         design = _check_on(design, other)
-    from evcalc.sizing.rules import evaluate_rules
+    from evcalc.rules import evaluate_rules
     from evcalc.toml_lines import spec_key_lines
 
     lines = spec_key_lines(spec_file)

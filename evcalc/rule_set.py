@@ -1,7 +1,7 @@
 """The design rules of ``evcalc check``: their stable ids, what each judges and its default.
 
 This is the table the spec's ``[rules]`` keys are checked against (an unknown id is an input
-error with a suggestion) and that :mod:`evcalc.sizing.rules` evaluates. Like ruff's rule
+error with a suggestion) and that :mod:`evcalc.rules` evaluates. Like ruff's rule
 codes, an id never changes meaning once released; a rule that is withdrawn keeps its id
 reserved.
 
@@ -35,6 +35,8 @@ tables, so these are the same::
 from __future__ import annotations
 
 from typing import Literal, NamedTuple
+
+from evcalc.findings import Finding
 
 Threshold = Literal["margin", "mass", "share", "c-rate", "switch"]
 Step = Literal["stability", "demand", "motor", "pack", "cycle", "design"]
@@ -362,3 +364,61 @@ def threshold_text(r: RuleDef, value: float | None = None) -> str:
     if r.threshold == "switch":
         return "on"
     return f"{v:g}"
+
+
+# -- the results of judging them (evcalc.rules) ----------------------------------------------
+
+Sense = Literal["at most", "at least"]
+
+
+class RuleResult(NamedTuple):
+    """One rule judged. [value and limit in ``unit``]
+
+    ``sense`` says how the value must relate to the limit; ``margin`` is limit / value
+    ("at most") or value / limit ("at least"), None when the rule could not be judged;
+    ``min_margin`` is what the rule asks of it. ``key`` is the spec key the ``line`` is of
+    (None: the rule points at the file as a whole). ``owns`` are the steps' findings this
+    failure accounts for.
+    """
+
+    id: str
+    step: str
+    passed: bool
+    value: float | None
+    limit: float | None
+    unit: str
+    margin: float | None
+    min_margin: float | None
+    message: str
+    key: str | None = None
+    line: int | None = None
+    sense: Sense = "at most"
+    owns: tuple[Finding, ...] = ()
+    findings: tuple[str, ...] = ()
+    """The finding codes the rule owns (``design.verdicts``: those of the violations it
+    accounts for in this design)."""
+    blocked: bool = False
+    """Not judged: an earlier step found the design infeasible (the failure is its)."""
+
+
+class SkippedRule(NamedTuple):
+    """A rule not judged, and why (switched off, no such requirement or no limit given)."""
+
+    id: str
+    step: str
+    reason: str
+
+
+class RuleReport(NamedTuple):
+    """Every rule of one design: the judged ones in rule order, and the skipped ones."""
+
+    results: list[RuleResult]
+    skipped: list[SkippedRule]
+
+    @property
+    def failed(self) -> list[RuleResult]:
+        return [r for r in self.results if not r.passed]
+
+    @property
+    def passed(self) -> bool:
+        return not self.failed

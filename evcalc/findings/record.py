@@ -8,7 +8,7 @@ figure and the limit it is judged against, in SI, the spec key it comes from and
 pipeline has read the spec's lines, that key's line. A finding's step, severity (``violation``,
 ``warning``, ``note``), unit and sense belong to its code (:data:`CODES`); its sentence is
 written by the one function its code registers, for ``size``, ``check`` and ``sweep`` alike.
-Rules (:mod:`evcalc.sizing.rules`) own codes and read the records, never the sentences;
+Rules (:mod:`evcalc.rules`) own codes and read the records, never the sentences;
 renderers format the same records (as ruff's diagnostics are rendered by each output format).
 
 What a sentence needs beyond the figure and the limit (a cycle's name, the times of a run of

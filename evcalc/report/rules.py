@@ -15,7 +15,7 @@ from evcalc import __version__
 from evcalc.errors import InputError
 from evcalc.report.sheet import Printer, Sheet, esc, fmt
 from evcalc.rule_set import rule
-from evcalc.sizing.rules import RuleReport, RuleResult
+from evcalc.rules import RuleReport, RuleResult
 
 if TYPE_CHECKING:  # evcalc.checks is not needed by the size report
     from evcalc.checks import Outcome

@@ -34,7 +34,7 @@ from evcalc.units import KMH, RPM, WATT_HOUR
 
 if TYPE_CHECKING:
     from evcalc.cycles import Cycle
-    from evcalc.design import Powertrain
+    from evcalc.powertrain import Powertrain
     from evcalc.storage import CellPack
 
 __all__ = [

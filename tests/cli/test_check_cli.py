@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 from evcalc.cli import app
 from evcalc.toml_lines import spec_key_lines
 from tests.conftest import ROOT, SPECS
-from tests.sizing.test_rules import derived, design_of, result
+from tests.rules.test_rules import derived, design_of, result
 
 runner = CliRunner()
 SPEC_ARGS = [str(s) for s in SPECS]

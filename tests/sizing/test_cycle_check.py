@@ -10,8 +10,8 @@ import pytest
 
 from evcalc.catalogue.loader import load_catalogue
 from evcalc.cycles import builtin_cycle
-from evcalc.design import Powertrain
 from evcalc.pipeline import SIZE_STEPS, run
+from evcalc.powertrain import Powertrain
 from evcalc.sizing.cycle_check import _runs, check_design, spec_cycle
 from evcalc.spec import load_spec
 from evcalc.units import KMH

@@ -4,14 +4,13 @@ what the evaluators share: the design they read and the number formats of their 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Literal, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 from evcalc.findings import Finding, violations
+from evcalc.rule_set import Sense
 
 if TYPE_CHECKING:
     from evcalc.design import Design
-
-Sense = Literal["at most", "at least"]
 
 
 class Judged(NamedTuple):

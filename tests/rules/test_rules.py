@@ -13,7 +13,7 @@ import pytest
 from evcalc.errors import InputError
 from evcalc.pipeline import SIZE_STEPS, Design, run
 from evcalc.rule_set import RULE_IDS, RULES, rule
-from evcalc.sizing.rules import RuleResult, evaluate_rules
+from evcalc.rules import RuleResult, evaluate_rules
 from evcalc.spec import load_spec
 from evcalc.toml_lines import spec_key_lines
 from tests.conftest import ROOT, SPECS

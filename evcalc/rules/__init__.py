@@ -19,13 +19,13 @@ design is infeasible.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING
 
-from evcalc.findings import Finding, violations
-from evcalc.rule_set import RULES, RuleDef
-from evcalc.sizing.rules import pack_cycle as pc
-from evcalc.sizing.rules import stability_motor as sm
-from evcalc.sizing.rules.judged import Blocked, Context, Evaluator, Sense, Skip
+from evcalc.findings import violations
+from evcalc.rule_set import RULES, RuleDef, RuleReport, RuleResult, Sense, SkippedRule
+from evcalc.rules import pack_cycle as pc
+from evcalc.rules import stability_motor as sm
+from evcalc.rules.judged import Blocked, Context, Evaluator, Skip
 from evcalc.toml_lines import KeyLines
 
 if TYPE_CHECKING:
@@ -33,59 +33,6 @@ if TYPE_CHECKING:
     from evcalc.spec import Spec
 
 __all__ = ["RuleReport", "RuleResult", "SkippedRule", "evaluate_rules"]
-
-
-class RuleResult(NamedTuple):
-    """One rule judged. [value and limit in ``unit``]
-
-    ``sense`` says how the value must relate to the limit; ``margin`` is limit / value
-    ("at most") or value / limit ("at least"), None when the rule could not be judged;
-    ``min_margin`` is what the rule asks of it. ``key`` is the spec key the ``line`` is of
-    (None: the rule points at the file as a whole). ``owns`` are the steps' findings this
-    failure accounts for.
-    """
-
-    id: str
-    step: str
-    passed: bool
-    value: float | None
-    limit: float | None
-    unit: str
-    margin: float | None
-    min_margin: float | None
-    message: str
-    key: str | None = None
-    line: int | None = None
-    sense: Sense = "at most"
-    owns: tuple[Finding, ...] = ()
-    findings: tuple[str, ...] = ()
-    """The finding codes the rule owns (``design.verdicts``: those of the violations it
-    accounts for in this design)."""
-    blocked: bool = False
-    """Not judged: an earlier step found the design infeasible (the failure is its)."""
-
-
-class SkippedRule(NamedTuple):
-    """A rule not judged, and why (switched off, no such requirement or no limit given)."""
-
-    id: str
-    step: str
-    reason: str
-
-
-class RuleReport(NamedTuple):
-    """Every rule of one design: the judged ones in rule order, and the skipped ones."""
-
-    results: list[RuleResult]
-    skipped: list[SkippedRule]
-
-    @property
-    def failed(self) -> list[RuleResult]:
-        return [r for r in self.results if not r.passed]
-
-    @property
-    def passed(self) -> bool:
-        return not self.failed
 
 
 _EVALUATORS: dict[str, Evaluator] = sm.EVALUATORS | pc.EVALUATORS

@@ -8,14 +8,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from evcalc.sizing.rules.judged import (
+from evcalc.rule_set import Sense
+from evcalc.rules.judged import (
     Blocked,
     Context,
     Evaluator,
     Judged,
     Outcome,
     Owned,
-    Sense,
     Skip,
     at_time,
     fmt,

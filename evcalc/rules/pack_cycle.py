@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from evcalc.sizing.rules.judged import (
+from evcalc.rules.judged import (
     Blocked,
     Context,
     Evaluator,
@@ -19,7 +19,7 @@ from evcalc.sizing.rules.judged import (
     fmt,
     stated,
 )
-from evcalc.sizing.rules.stability_motor import cycle_check
+from evcalc.rules.stability_motor import cycle_check
 from evcalc.units import KMH
 
 if TYPE_CHECKING:
