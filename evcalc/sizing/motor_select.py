@@ -260,10 +260,14 @@ def _choice(spec: Spec, demand: Demand, candidates: list[Candidate]) -> MotorCho
     # peak the demand passes on), so the report shows the near misses, not the alphabet
     need = max(demand.peak.motor_power / count, 1e-9)
 
-    def order(c: Candidate) -> tuple[bool, float, float]:
+    def order(c: Candidate) -> tuple[bool, float, float, str]:
         if c.feasible:
-            return (False, c.score if c.score is not None else math.inf, c.motor.peak_power)
-        return (True, abs(math.log(c.motor.peak_power / need)), 0.0)
+            # scores that tie to 12 digits tie: the order of equal designs must not hang on
+            # the last bits of the arithmetic; then the least peak power, then the id
+            score = c.score if c.score is not None else math.inf
+            tied = float(f"{score:.12g}") if math.isfinite(score) else score
+            return (False, tied, c.motor.peak_power, c.motor.id)
+        return (True, abs(math.log(c.motor.peak_power / need)), 0.0, c.motor.id)
 
     candidates = sorted(candidates, key=order)
     if not feasible:
