@@ -3,8 +3,10 @@
 A :class:`Design` is what the pipeline found for one spec, step by step: each step returns the
 design with its results and findings (:meth:`Design.with_step`). It holds the steps' results
 (so it sits after ``evcalc.sizing``, and the rules that judge it after it); its parts that the
-steps take are records below them: the :class:`~evcalc.powertrain.Powertrain` and the
-:class:`~evcalc.storage.Storage` (a cell pack today).
+steps take are records below them: the vehicle (the spec's validated, frozen ``Vehicle``
+table with its masses, the ``MassBreakdown`` of ``demand.mass``), the
+:class:`~evcalc.powertrain.Powertrain` and the :class:`~evcalc.storage.Storage` (a cell pack
+today).
 """
 
 from __future__ import annotations
