@@ -292,7 +292,15 @@ def _checked(design: Design, cycle: Cycle, pack: Pack | None) -> CycleCheck:
     powertrain = design.powertrain
     assert powertrain is not None
     storage = None if pack is None else pack.storage
-    return check_design(design.spec, cycle, design.demand.mass, powertrain, storage)
+    mass = design.demand.mass
+    return check_design(
+        design.spec,
+        cycle,
+        mass,
+        powertrain,
+        storage,
+        lambda slope: design.stability.traction_force(mass.total, slope),
+    )
 
 
 def _driven(design: Design, check: CycleCheck) -> CycleCheck:

@@ -261,6 +261,17 @@ _RULES: tuple[RuleDef, ...] = (
         ("requirements.cycle", "battery.parallel"),
     ),
     RuleDef(
+        "cycle.traction",
+        "cycle",
+        "the cycle within traction",
+        "switch",
+        1.0,
+        "At the drive cycle's step with the least headroom, the tractive force the step asks "
+        "(road load and acceleration) against the force at which the driven tyres slip or the "
+        "front lifts there, with load transfer, on that step's grade.",
+        ("requirements.cycle", "environment.road_friction", "vehicle.driven_axle"),
+    ),
+    RuleDef(
         "cycle.trace",
         "cycle",
         "follows the cycle",
@@ -335,6 +346,7 @@ _OWNED = {
     "pack.regen-current": ("pack.regen-current",),
     "range": ("cycle.range", "pack.energy"),
     "cycle.soc": ("cycle.soc",),
+    "cycle.traction": ("cycle.traction",),
     "cycle.trace": ("cycle.trace",),
 }
 

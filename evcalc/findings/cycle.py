@@ -41,6 +41,22 @@ def _motor_speed(f: Finding) -> str:
 
 
 @writes(
+    "cycle.traction",
+    "cycle",
+    "N",
+    "at most",
+    "requirements.cycle",
+    "the cycle asks more tractive force than the driven tyres give",
+)
+def _traction(f: Finding) -> str:
+    return (
+        f"tractive force {figure(f.value):.4g} N needed, beyond the {figure(f.limit):.4g} N the "
+        f"driven tyres give before they slip (or the front lifts) {when(f)}: the design cannot "
+        "follow the cycle there"
+    )
+
+
+@writes(
     "cycle.rms-torque",
     "cycle",
     "N m",
@@ -133,6 +149,7 @@ def _range(f: Finding) -> str:
 KIND_CODES = {
     "motor_torque": "cycle.motor-torque",
     "motor_speed": "cycle.motor-speed",
+    "traction": "cycle.traction",
     "rms_torque": "cycle.rms-torque",
     "cell_current": "cycle.cell-current",
     "terminal_voltage": "cycle.terminal-voltage",

@@ -266,6 +266,32 @@ def _trace(ctx: Context, _: float | None, owned: Owned) -> Outcome:
     )
 
 
+def _traction(ctx: Context, _: float | None, owned: Owned) -> Outcome:
+    c = cycle_check(ctx)
+    if isinstance(c, Blocked):
+        return c
+    tr = c.result.traces
+    assert tr is not None
+    force, grip = tr.force[0], tr.traction_limit[0]
+    driving = np.flatnonzero(force > 0.0)
+    if driving.size == 0:
+        return Judged(0.0, None, "N", "at most", f"{c.cycle.name} never asks a tractive force")
+    # the step with the least headroom (grip / force: the force is positive there, the grip
+    # may be nil)
+    i = int(driving[np.argmin(grip[driving] / force[driving])])
+    need, give, when = float(force[i]), float(grip[i]), at_time(float(tr.time[0][i]))
+    return Judged(
+        need,
+        give,
+        "N",
+        "at most",
+        f"{fmt(need)} N of tractive force on {c.cycle.name} {when}; the driven tyres give "
+        f"{fmt(give)} N there",
+        owns=owned,
+        failure=None if not owned else f"{owned[0].message} ({len(owned)} stretch(es) in all)",
+    )
+
+
 # -- mass --------------------------------------------------------------------------------------
 
 
@@ -337,6 +363,7 @@ EVALUATORS: dict[str, Evaluator] = {
     "pack.regen-current": _regen_current,
     "range": _range,
     "cycle.soc": _soc,
+    "cycle.traction": _traction,
     "cycle.trace": _trace,
     "mass.gross": _gross,
     "mass.pack-share": _pack_share,

@@ -67,6 +67,7 @@ __all__ = [
 KINDS = (
     "motor_torque",
     "motor_speed",
+    "traction",
     "rms_torque",
     "cell_current",
     "terminal_voltage",
@@ -112,6 +113,10 @@ class DesignBatch(NamedTuple):
     """Drawn at the pack terminals all the time. [W]"""
     motor_efficiency: Array
     """A fixed motor efficiency, or NaN to use the catalogue model. [-]"""
+    traction: Array
+    """The tractive force at which the driven tyres slip or the front lifts: per design on a
+    flat cycle, shape (designs,), or per design and step, (designs, steps), where it climbs;
+    infinite for no limit. [N]"""
 
 
 class PackBatch(NamedTuple):
@@ -156,6 +161,8 @@ class Traces(NamedTuple):
     low_cell_current: Array
     low_terminal_voltage: Array
     cell_current_limit: Array
+    traction_limit: Array
+    """The driven tyres' tractive force limit at each step. [N]"""
     violations: dict[str, NDArray[np.bool_]]
 
 
@@ -387,9 +394,14 @@ def _check_chunk(
             torque = torque * scale
     terminal = electrical + aux
 
+    # the tyres: a step that asks more tractive force than the driven tyres give before they
+    # slip (or the front lifts) cannot be driven as the trace asks
+    grip = d.traction if d.traction.ndim == 2 else d.traction[:, None]
+    slipping = driving & (force > grip * (1.0 + 1e-9))
     violations: dict[str, NDArray[np.bool_]] = {
         "motor_torque": torque_drive > available * (1.0 + 1e-9),
         "motor_speed": speed_over,
+        "traction": slipping,
     }
     rms = cycle.time_rms(torque, dt, duration)
     rated = motors.rated_torque[k]
@@ -397,6 +409,7 @@ def _check_chunk(
     worst: dict[str, Array] = {"rms_torque": np.where(rms_over, rms, 0.0)}
     worst["motor_torque"] = _extreme(violations["motor_torque"], torque_drive, largest=True)
     worst["motor_speed"] = _extreme(speed_over, speed, largest=True)
+    worst["traction"] = _extreme(slipping, force, largest=True)
 
     pack_loss = np.zeros(n_d)
     terminal_energy = terminal @ dt
@@ -534,6 +547,7 @@ def _check_chunk(
             low_cell_current=traced.get("low_cell_current", empty),
             low_terminal_voltage=traced.get("low_terminal_voltage", empty),
             cell_current_limit=full(traced.get("cell_current_limit", empty)),
+            traction_limit=full(grip),
             violations={
                 kind: np.broadcast_to(mask, shape).copy() for kind, mask in violations.items()
             }

@@ -154,8 +154,10 @@ def design_batch(
     motor_rows: Sequence[int] | Array,
     ratios: Sequence[float] | Array,
     count: int,
+    traction: Array | None = None,
 ) -> DesignBatch:
-    """The engine's per-design inputs for the spec's vehicle with each motor row and ratio."""
+    """The engine's per-design inputs for the spec's vehicle with each motor row and ratio;
+    ``traction`` is each design's tyre limit (:func:`tyre_grip`; default: none). [N]"""
     rows = np.asarray(motor_rows, dtype=np.intp)
     n = len(rows)
     masses = [mass] * n if isinstance(mass, MassBreakdown) else list(mass)
@@ -183,7 +185,18 @@ def design_batch(
         regen=same(pt.regen),
         auxiliary_power=same(pt.auxiliary_power),
         motor_efficiency=same(math.nan if fixed == "catalogue" else float(fixed)),
+        traction=same(math.inf) if traction is None else np.asarray(traction, dtype=np.float64),
     )
+
+
+def tyre_grip(grades: Array, traction: Callable[[float], float]) -> Array:
+    """The tractive force at which the driven tyres slip (or the front lifts) at each step's
+    grade, from the stability step's ``traction`` (of a slope); one figure for a flat cycle,
+    shape (1,), else one per step, (1, steps). [N]"""
+    values = {float(g): traction(float(g)) for g in set(np.asarray(grades).tolist())}
+    if len(values) == 1:
+        return np.array([next(iter(values.values()))])
+    return np.array([[values[float(g)] for g in np.asarray(grades).tolist()]])
 
 
 def pack_batch(packs: Sequence[CellPack], rows: Sequence[int] | Array) -> PackBatch:
@@ -235,6 +248,7 @@ class _Units(NamedTuple):
 _UNITS = {
     "motor_torque": _Units("N m", 1.0),
     "motor_speed": _Units("rpm", RPM),
+    "traction": _Units("N", 1.0),
     "rms_torque": _Units("N m", 1.0),
     "cell_current": _Units("A", 1.0),
     "terminal_voltage": _Units("V", 1.0),
@@ -249,12 +263,16 @@ def check_design(
     mass: MassBreakdown,
     powertrain: Powertrain,
     storage: CellPack | None = None,
+    traction: Callable[[float], float] | None = None,
 ) -> CycleCheck:
     """Drive one design over the cycle and judge it (without a storage: up to the terminals
-    of the pack it would have)."""
+    of the pack it would have); ``traction`` gives the driven tyres' limit on a slope (the
+    stability step's; without it the tyres are not judged). [N]"""
     motor = powertrain.motor
     motors: MotorArrays = motor_arrays([motor])
-    designs = design_batch(spec, mass, [0], [powertrain.ratio], powertrain.count)
+    st = steps(cycle.time, cycle.speed, cycle.grade)
+    grip = None if traction is None else tyre_grip(st.grade, traction)
+    designs = design_batch(spec, mass, [0], [powertrain.ratio], powertrain.count, grip)
     packs: PackBatch | None = None
     cells: CellArrays | None = None
     usable = soc_low = None
@@ -263,7 +281,6 @@ def check_design(
         packs = pack_batch([storage], [0])
         soc_low = float(packs.soc_low[0])
         usable = storage.usable_energy
-    st = steps(cycle.time, cycle.speed, cycle.grade)
     result = check_batch(st, designs, motors, packs, cells, traces=True)
     v_limit = math.nan if packs is None else float(packs.voltage_limit[0])
     violations = _violations(result, motor, soc_low, v_limit)
@@ -304,6 +321,7 @@ def _violations(
         # kind: (value, limit, whether the worst is the largest)
         "motor_torque": (tr.demanded_torque[0], tr.peak_torque[0], True),
         "motor_speed": (tr.motor_speed[0], np.full_like(end, motor.max_speed), True),
+        "traction": (tr.force[0], tr.traction_limit[0], True),
         "cell_current": (tr.low_cell_current[0], tr.cell_current_limit[0], True),
         "terminal_voltage": (tr.low_terminal_voltage[0], np.full_like(end, v_limit), False),
         "soc": (tr.soc[0], np.full_like(end, soc_low if soc_low is not None else 0.0), False),
@@ -444,7 +462,7 @@ def with_driven(
 ) -> CycleCheck:
     """When the motor falls short of the cycle somewhere, the speed it really drives and where
     it falls behind (violations of kind "trace"); the check unchanged otherwise."""
-    if not any(v.kind in ("motor_torque", "motor_speed") for v in check.violations):
+    if not any(v.kind in ("motor_torque", "motor_speed", "traction") for v in check.violations):
         return check
     driven = driven_speed(spec, check.cycle, mass, powertrain, traction)
     violations = sorted(

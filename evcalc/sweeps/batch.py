@@ -22,6 +22,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
@@ -356,7 +357,7 @@ def _pack_columns(
     from evcalc.physics import battery as bp
     from evcalc.physics.cycle import steps
     from evcalc.sizing.cycle_batch import KINDS, PackBatch, check_batch
-    from evcalc.sizing.cycle_check import design_batch, range_findings
+    from evcalc.sizing.cycle_check import design_batch, range_findings, tyre_grip
 
     spec, cell, motor = group.spec, group.cell, group.motor
     count = spec.powertrain.motor_count
@@ -408,12 +409,16 @@ def _pack_columns(
     if group.steps is None:
         group.steps = steps(cycle.time, cycle.speed, cycle.grade)
     demand_masses = [p.demand.mass for p in designed]
+    # each pair's tyre limit at the cycle's grades, a row per design
+    grips = [tyre_grip(group.steps.grade, _traction_of(p)) for p in designed]
+    grip = np.concatenate([grips[u] for u in pair_rows.tolist()])
     designs = design_batch(
         spec,
         [demand_masses[u] for u in pair_rows.tolist()],
         np.zeros(m, dtype=np.intp),
         ratio[rows],
         count,
+        grip,
     )
     packs = PackBatch(
         cell=np.zeros(m, dtype=np.intp),
@@ -460,12 +465,18 @@ def _cycle_violations(group: _Group, pair: Design, series: int, parallel: int) -
     window = group.motor.voltage_range
     storage = CellPack(group.cell, series, parallel, window, b.usable_fraction, b.pack_mass_factor)
     mass = pair.demand.mass
-    check = check_design(pair.spec, cycle, mass, powertrain, storage)
-    check = with_driven(
-        check,
-        pair.spec,
-        mass,
-        powertrain,
-        lambda slope: pair.stability.traction_force(mass.total, slope),
-    )
+
+    traction = _traction_of(pair)
+    check = check_design(pair.spec, cycle, mass, powertrain, storage, traction)
+    check = with_driven(check, pair.spec, mass, powertrain, traction)
     return [v.finding for v in check.violations]
+
+
+def _traction_of(design: Design) -> Callable[[float], float]:
+    """The design's tyre limit on a slope, from its stability step. [N]"""
+    total = design.demand.mass.total
+
+    def traction(slope: float) -> float:
+        return design.stability.traction_force(total, slope)
+
+    return traction

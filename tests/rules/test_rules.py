@@ -493,3 +493,17 @@ def test_a_tiny_cell_current_on_the_cycle_warns_of_nothing_and_changes_nothing()
         (before.value, before.limit, before.margin), rel=1e-12
     )
     assert found.value is not None and found.value > 1.0
+
+
+def test_the_cycle_s_traction_is_a_rule(tmp_path: Path) -> None:
+    path = derived(tmp_path, "city-car", "us06", {"requirements.cycle": '"us06"'})
+    design = design_of(path)
+    r = result(design, "cycle.traction")
+    assert not r.passed and r.findings == ("cycle.traction",)
+    assert r.value is not None and r.limit is not None and r.value > r.limit
+    assert r.margin == pytest.approx(r.limit / r.value)
+    assert [f.code for f in r.owns] == ["cycle.traction", "cycle.traction"]
+    assert r.line == line_of(path, "requirements.cycle")
+    # on its own cycle the sized car is within its tyres, with room to spare
+    calm = result(design_of(ROOT / "specs" / "city-car.toml"), "cycle.traction")
+    assert calm.passed and calm.margin is not None and calm.margin > 1.5

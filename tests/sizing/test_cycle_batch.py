@@ -49,6 +49,7 @@ def designs(n: int = 1, **changes: object) -> DesignBatch:
         "regen": 1.0,
         "auxiliary_power": 300.0,
         "motor_efficiency": math.nan,
+        "traction": math.inf,
     }
     base.update(changes)  # type: ignore[arg-type]
     fields = {k: np.full(n, float(v)) for k, v in base.items()}  # type: ignore[arg-type]
@@ -118,6 +119,7 @@ def loop_check(
     out: dict[str, Any] = {"low_cell_current": [], "low_terminal_voltage": [], "terminal": []}
     sums = dict.fromkeys(("electrical", "drag", "friction_brake", "torque_squared"), 0.0)
     out["motor_torque_steps"] = out["cell_current_steps"] = out["terminal_voltage_steps"] = 0
+    out["traction_steps"] = 0
     continuous = float(cells.max_discharge_current[c[0]])
     pulse = float(cells.pulse_discharge_current[c[0]])
     duration = float(cells.pulse_duration[c[0]])
@@ -154,6 +156,7 @@ def loop_check(
             available = 0.0
         wheel = float(drivetrain.wheel_torque(force, r))
         if force > 0.0:
+            out["traction_steps"] += force > f["traction"] * (1 + 1e-9)
             asked = float(drivetrain.motor_torque(wheel, i, eta_d, n))
             out["motor_torque_steps"] += asked > available * (1 + 1e-9)
             torque = min(asked, available)
@@ -253,6 +256,8 @@ ORACLE_CASES = {
         {},
         None,
     ),
+    # tyres that give 2.5 kN before they slip: the hardest launches and the climb ask more
+    "slippery tyres": ({"traction": 2500.0}, {}, MOTOR),
 }
 
 
@@ -279,10 +284,14 @@ def test_vectorised_check_equals_a_plain_loop(case: str) -> None:
     for name in ("battery", "pack_loss"):
         assert getattr(result, name)[0] == pytest.approx(ref["mean"][name], rel=1e-12), name
     np.testing.assert_allclose(result.traces.soc[0], ref["mean"]["soc"], rtol=0, atol=1e-12)
-    for kind in ("motor_torque", "cell_current", "terminal_voltage"):
+    for kind in ("motor_torque", "traction", "cell_current", "terminal_voltage"):
         assert result.violation_steps[kind][0] == ref[f"{kind}_steps"], kind
     broken = {kind for kind, count in result.violation_steps.items() if count[0]}
-    assert broken == ({"cell_current", "terminal_voltage"} if case == "a small pack" else set())
+    expected = {
+        "a small pack": {"cell_current", "terminal_voltage"},
+        "slippery tyres": {"traction"},
+    }
+    assert broken == expected.get(case, set())
     for name in ("low_cell_current", "low_terminal_voltage"):
         np.testing.assert_allclose(getattr(result.traces, name)[0], ref[name], rtol=1e-12)
     # against each step's own open-circuit voltage: the kernel's one voltage lies within the

@@ -171,3 +171,38 @@ def test_dc_model_traces_follow_tau_k_i_and_v_r_i_k_w() -> None:
         voltage, ato.resistance * current + ato.torque_constant * speed, rtol=1e-12
     )
     assert basis == "catalogue"
+
+
+def test_the_tyres_are_judged_at_every_step_of_the_cycle() -> None:
+    # The city car (front-driven, 1959 kg, friction 0.8) on US06: its two hardest launches
+    # ask more tractive force than the front tyres give with the load transferred rearwards
+    # (issue: the check judged traction only at the requirements' launch)
+    spec, design = sized("city-car.toml")
+    mass = design.demand.mass
+    cycle = spec_cycle(spec, str(SPECS / "city-car.toml"), "us06")
+
+    def traction(slope: float) -> float:
+        return design.stability.traction_force(mass.total, slope)
+
+    check = check_design(spec, cycle, mass, design.powertrain, design.pack.storage, traction)
+    slips = [v for v in check.violations if v.kind == "traction"]
+    assert [(v.start, v.end) for v in slips] == [(10.0, 11.0), (49.0, 50.0)]
+    # the limit is the stability step's front-axle traction force on the flat: by hand,
+    # mu m g l_r / L over (1 + mu h / L) less nothing (rolling at rest moves no load)
+    g, mu, h, wheelbase, l_r = 9.80665, 0.8, 0.45, 3.16, 3.16 - 1.58
+    by_hand = mu * mass.total * g * l_r / wheelbase / (1 + mu * h / wheelbase)
+    assert slips[0].limit == pytest.approx(traction(0.0), rel=1e-12)
+    assert slips[0].limit == pytest.approx(by_hand, rel=2e-2)
+    for v in slips:
+        assert v.unit == "N" and v.worst > v.limit
+        assert v.finding.code == "cycle.traction" and v.finding.margin < 1
+    # the force asked at the worst step is what the trace's acceleration and road load need:
+    # US06 launches at up to 3.8 m/s^2, so m_eff a alone is close to 7.4 kN
+    assert 7000 < slips[0].worst < 8500
+    # on NEDC the same car never asks that much
+    nedc = spec_cycle(spec, str(SPECS / "city-car.toml"), "nedc")
+    calm = check_design(spec, nedc, mass, design.powertrain, design.pack.storage, traction)
+    assert not [v for v in calm.violations if v.kind == "traction"]
+    # without a traction limit the tyres are not judged
+    free = check_design(spec, cycle, mass, design.powertrain, design.pack.storage)
+    assert not [v for v in free.violations if v.kind == "traction"]

@@ -202,3 +202,26 @@ def test_infeasible_designs_in_the_batch_give_size_s_reasons(tmp_path: Path) -> 
     assert run["kind"] == "cell_current" and 0 < run["start_s"] < run["end_s"]
     assert run["limit"] == pytest.approx(cell["limit"], rel=1e-12)
     assert codes[3] == [] and reasons[3] == ""
+
+
+def test_a_batch_on_us06_gives_size_s_traction_runs(tmp_path: Path) -> None:
+    # US06's hardest launches are beyond the front tyres: every row carries the two runs of
+    # steps with their times, as size gives them
+    us06 = FIXED | {"requirements.cycle": '"us06"'}
+    base = write_spec(tmp_path, "fixed", us06)
+    out = tmp_path / "rows.csv"
+    code, _, err = invoke(
+        "sweep", str(base), "--vary", "battery.parallel=30,40", "--workers", "1", "-o", str(out)
+    )
+    assert code == 1, err  # no design is feasible
+    rows = read_rows(out)
+    assert [r["evaluated_by"] for r in rows] == ["batch", "batch"]
+    for row, parallel in zip(rows, ["30", "40"], strict=True):
+        spec = write_spec(tmp_path, f"p{parallel}", us06 | {"battery.parallel": parallel})
+        code, stdout, err = invoke("size", str(spec), "--json")
+        assert code == 1, err
+        expected = json.loads(stdout)
+        assert row["reasons"] == "; ".join(expected["reasons"])
+        codes = [f["code"] for f in expected["findings"] if f["severity"] == "violation"]
+        assert codes.count("cycle.traction") == 2
+        assert int(row["violation_steps"]) >= 2
