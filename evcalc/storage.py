@@ -86,6 +86,8 @@ class CellPack:
     usable_fraction: float
     mass_factor: float
     """Pack mass over cell mass (housing, wiring, BMS, cooling). [-]"""
+    initial_soc: float = 1.0
+    """The state of charge a drive cycle starts from. [-]"""
 
     @property
     def cells(self) -> int:

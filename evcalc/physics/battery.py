@@ -554,6 +554,37 @@ def state_of_charge(soc_start: ArrayLike, charge: ArrayLike, capacity: ArrayLike
     return _f(_f(soc_start) - _f(charge) / _f(capacity))
 
 
+def refused_charge(drawn: ArrayLike, room: ArrayLike) -> FloatArray:
+    r"""The charge a pack refuses because it is full, accumulated along a cycle.
+
+    Parameters
+    ----------
+    drawn : array_like
+        Charge drawn since the start, at each step (last axis); negative when charged. [C]
+    room : array_like
+        Charge the pack takes from its start to full, (1 - s_0) Q, broadcast against the
+        steps' leading axes. [C]
+
+    Returns
+    -------
+    numpy.ndarray
+        The charge refused so far at each step, >= 0 and never falling; the charge the pack
+        really holds has drawn + refused taken out of it. [C]
+
+    Notes
+    -----
+    The state of charge is capped at full: the pack takes charge only while it has room, and
+    discharges from full again. The cumulative charge drawn, reflected at the full state (a
+    random walk with a barrier), is
+
+    .. math:: d_i = c_i + R_i, \qquad R_i = \max\left(0,\ \max_{k \le i} (-\Delta - c_k)\right)
+
+    with :math:`c` the charge drawn without the cap and :math:`\Delta` the room.
+    """
+    c = _f(drawn)
+    return _f(np.maximum(np.maximum.accumulate(-_f(room) - c, axis=-1), 0.0))
+
+
 # --- energy demand --------------------------------------------------------------------------
 
 

@@ -430,6 +430,20 @@ def _check_chunk(
         v_oc = v_oc[:, None]
         current = battery.pack_current(terminal, v_oc, resistance, saturate=True)
         drawn = np.cumsum(current * dt, axis=1)
+        # a full pack takes no charge: what regeneration would feed beyond full goes to the
+        # friction brakes (a pack that starts full and meets a descent or a braking first)
+        room = (1.0 - soc_start) * capacity
+        refused = battery.refused_charge(drawn, room[:, None])
+        if refused[:, -1].any():
+            electrical, shaft, torque, current = _cap_at_full(
+                refused, dt, current, v_oc, resistance, aux, electrical, shaft, torque
+            )
+            terminal = electrical + aux
+            terminal_energy = terminal @ dt
+            drawn = drawn + refused
+            rms = cycle.time_rms(torque, dt, duration)
+            rms_over = rms > rated * (1.0 + 1e-9)
+            worst["rms_torque"] = np.where(rms_over, rms, 0.0)
         soc_end = battery.state_of_charge(soc_start, drawn[:, -1], capacity)
         # the Joule heat of the cycle: that of its RMS current for its duration
         pack_loss = (
@@ -582,6 +596,30 @@ def _check_chunk(
         worst=worst,
         traces=trace_data,
     )
+
+
+def _cap_at_full(
+    refused: Array,
+    dt: Array,
+    current: Array,
+    open_circuit: Array,
+    resistance: Array,
+    aux: Array | float,
+    electrical: Array,
+    shaft: Array,
+    torque: Array,
+) -> tuple[Array, Array, Array, Array]:
+    """The motors' regeneration at the steps where the pack is full, scaled to what it takes:
+    the current less the charge refused over the step, the power at the terminals at that
+    current (:func:`evcalc.physics.battery.power_at_current`) less the auxiliaries' share; the
+    friction brakes take the rest. Returns the electrical power, shaft power, torque and
+    current. [W, W, N m, A]"""
+    step = np.diff(refused, axis=1, prepend=0.0)
+    full = step > 0.0
+    accepted = current + step / dt
+    taken = battery.power_at_current(accepted, open_circuit, resistance) - aux
+    scale = np.where(full, taken / np.where(full, electrical, 1.0), 1.0)
+    return electrical * scale, shaft * scale, torque * scale, np.where(full, accepted, current)
 
 
 def _extreme(mask: NDArray[np.bool_], values: Array, *, largest: bool) -> Array:

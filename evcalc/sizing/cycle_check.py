@@ -201,13 +201,13 @@ def tyre_grip(grades: Array, traction: Callable[[float], float]) -> Array:
 
 def pack_batch(packs: Sequence[CellPack], rows: Sequence[int] | Array) -> PackBatch:
     """The engine's per-design pack inputs: each design's cell pack, its cell at ``rows`` of
-    the :class:`CellArrays`, starting full."""
+    the :class:`CellArrays`, starting at its initial state of charge."""
     return PackBatch(
         cell=np.asarray(rows, dtype=np.intp),
         series=np.array([p.series for p in packs], dtype=np.float64),
         parallel=np.array([p.parallel for p in packs], dtype=np.float64),
         voltage_limit=np.array([p.voltage_limit for p in packs]),
-        soc_start=np.ones(len(packs)),
+        soc_start=np.array([p.initial_soc for p in packs], dtype=np.float64),
         soc_low=np.array([p.soc_low for p in packs]),
     )
 

@@ -388,7 +388,9 @@ def size_pack(
         if parallel_at_least > parallel:
             parallel, limited_by = parallel_at_least, "the drive-cycle check"
 
-    storage = CellPack(cell, series, parallel, window, b.usable_fraction, b.pack_mass_factor)
+    storage = CellPack(
+        cell, series, parallel, window, b.usable_fraction, b.pack_mass_factor, b.initial_soc
+    )
     r_pack = storage.resistance
     peak = max((c[0] for c in checks), default=0.0)
     peak_current = float(bp.pack_current(peak, v_low, r_pack)) if peak > 0 else 0.0

@@ -30,6 +30,11 @@ class Battery(Table):
     series: AutoCount = "auto"
     parallel: AutoCount = "auto"
     usable_fraction: Fraction = 0.9
+    initial_soc: Fraction = Field(
+        default=1.0,
+        description="state of charge the drive-cycle check starts from; the range is the "
+        "usable energy from full over the energy per km as driven from it",
+    )
     energy_method: Literal["cycle", "constant-speed", "rated-power"] = "cycle"
     stop_start_factor: Annotated[float, Q("count", ge=1)] = 1.1
     efficiency: Fraction = 0.95

@@ -425,7 +425,7 @@ def _pack_columns(
         series=s_rows.astype(np.float64),
         parallel=p_rows.astype(np.float64),
         voltage_limit=windows[1],
-        soc_start=np.ones(m),
+        soc_start=np.full(m, spec.battery.initial_soc),
         soc_low=windows[2],
     )
     result = check_batch(group.steps, designs, group.motors, packs, group.cells, workers=1)
@@ -463,7 +463,9 @@ def _cycle_violations(group: _Group, pair: Design, series: int, parallel: int) -
     assert powertrain is not None and cycle is not None
     b = pair.spec.battery
     window = group.motor.voltage_range
-    storage = CellPack(group.cell, series, parallel, window, b.usable_fraction, b.pack_mass_factor)
+    storage = CellPack(
+        group.cell, series, parallel, window, b.usable_fraction, b.pack_mass_factor, b.initial_soc
+    )
     mass = pair.demand.mass
 
     traction = _traction_of(pair)

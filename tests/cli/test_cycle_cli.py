@@ -173,3 +173,22 @@ def test_plot_and_trace_of_a_design_infeasible_before_the_cycle_say_they_are_not
     assert f"--plot {plot} and --trace {trace}: not written" in err
     assert not plot.exists() and not trace.exists()
     assert "Infeasible" in out
+
+
+def test_the_cycle_starts_from_the_spec_s_initial_state_of_charge(tmp_path: Path) -> None:
+    from tests.sweep.helpers import FIXED, write_spec
+
+    full = write_spec(tmp_path, "full", FIXED)
+    half = write_spec(tmp_path, "half", FIXED | {"battery.initial_soc": "0.5"})
+    runs = []
+    for path in (full, half):
+        result = CliRunner().invoke(app, ["cycle", str(path), "--json"])
+        assert result.exit_code in (0, 1), result.stdout
+        runs.append(json.loads(result.stdout)["cycle"])
+    # from half the same energy takes more charge: the open-circuit voltage is lower there
+    drop_full, drop_half = 1.0 - runs[0]["soc_end"], 0.5 - runs[1]["soc_end"]
+    assert 0.0 < drop_full < drop_half < 1.3 * drop_full
+    # the range is the usable energy from full over the energy per km as driven: a little
+    # less where the cycle runs at the lower voltage of a half-empty pack (its losses)
+    assert runs[1]["usable_energy_wh"] == pytest.approx(runs[0]["usable_energy_wh"], rel=1e-12)
+    assert 0.99 * runs[0]["range_km"] < runs[1]["range_km"] < runs[0]["range_km"]

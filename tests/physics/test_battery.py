@@ -335,3 +335,17 @@ def test_state_of_charge_by_coulomb_counting() -> None:
     q = 50.0 * AH
     assert float(state_of_charge(1.0, 10.0 * AH, q)) == pytest.approx(0.8, rel=1e-12)
     assert float(state_of_charge(0.8, -5.0 * AH, q)) == pytest.approx(0.9, rel=1e-12)
+
+
+def test_a_full_pack_refuses_the_charge_beyond_full() -> None:
+    from evcalc.physics.battery import refused_charge
+
+    # by hand: room for 2 C; the cycle draws -1, -3, -2, +1, -5 C cumulatively (charging first)
+    drawn = np.array([-1.0, -3.0, -2.0, 1.0, -5.0])
+    refused = refused_charge(drawn, 2.0)
+    np.testing.assert_allclose(refused, [0.0, 1.0, 1.0, 1.0, 3.0])
+    held = drawn + refused  # never more charge taken in than there was room for
+    np.testing.assert_allclose(held, [-1.0, -2.0, -1.0, 2.0, -2.0])
+    assert np.all(held >= -2.0)
+    # a pack that only discharges refuses nothing
+    assert not refused_charge(np.array([1.0, 2.0, 3.0]), 0.0).any()

@@ -584,3 +584,42 @@ def test_a_change_in_the_physics_reaches_the_cycle_check(
         assert not math.isclose(after, before, rel_tol=1e-6, abs_tol=1e-9)
     else:
         assert after == pytest.approx(ratio * before, rel=1e-9)
+
+
+def test_a_full_pack_never_charges_beyond_full() -> None:
+    # 30 m/s down a 6 % grade from the start: the motor regenerates more than the auxiliaries
+    # use, and the pack starts full. Its state of charge stays at full; the friction brakes
+    # take what it cannot store, and the energies still add up
+    t = np.arange(0.0, 121.0)
+    v = np.full_like(t, 30.0)
+    grade = np.full_like(t, -0.06)
+    st = steps(t, v, grade)
+    motors, cells = motor_arrays([MOTOR]), cell_arrays([CELL])
+    full = check_batch(st, designs(), motors, packs(), cells, traces=True)
+    assert full.traces is not None
+    assert np.all(full.traces.soc[0] <= 1.0 + 1e-12)
+    assert full.soc_end[0] == pytest.approx(1.0, abs=1e-12)
+    assert full.regen[0] == pytest.approx(full.auxiliary[0], rel=1e-9)  # only the auxiliaries'
+    assert full.friction_brake[0] > 0.0
+    parts = (
+        full.drag
+        + full.rolling
+        + full.grade
+        + full.inertia
+        + full.friction_brake
+        - full.undelivered
+        + full.drivetrain_loss
+        + full.motor_loss
+        + full.pack_loss
+        + full.auxiliary
+    )
+    assert parts[0] == pytest.approx(full.battery[0], rel=1e-9, abs=1e-6 * full.auxiliary[0])
+    # a pack that starts just below full (room for about 40 s of this descent's charge) takes
+    # the charge until it is full, then refuses the rest
+    room = packs()._replace(soc_start=np.array([0.9999]))
+    part = check_batch(st, designs(), motors, room, cells, traces=True)
+    assert part.traces is not None
+    soc = part.traces.soc[0]
+    assert soc.max() == pytest.approx(1.0, abs=1e-12) and soc[0] > 0.9999
+    assert soc[-1] == pytest.approx(1.0, abs=1e-12)
+    assert part.regen[0] > full.regen[0] and part.friction_brake[0] < full.friction_brake[0]
