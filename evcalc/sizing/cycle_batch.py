@@ -433,8 +433,8 @@ def _check_chunk(
         # a full pack takes no charge: what regeneration would feed beyond full goes to the
         # friction brakes (a pack that starts full and meets a descent or a braking first)
         room = (1.0 - soc_start) * capacity
-        refused = battery.refused_charge(drawn, room[:, None])
-        if refused[:, -1].any():
+        if (np.min(drawn, axis=1) < -room).any():  # some design would charge beyond full
+            refused = battery.refused_charge(drawn, room[:, None])
             electrical, shaft, torque, current = _cap_at_full(
                 refused, dt, current, v_oc, resistance, aux, electrical, shaft, torque
             )
