@@ -61,6 +61,11 @@ class Design:
             self, findings_by_step={**self.findings_by_step, step: tuple(found)}, **results
         )
 
+    def traction(self, slope: float) -> float:
+        """The tractive force at which the driven tyres slip (or the front lifts) on a slope,
+        at the design's mass (the stability step's). [N]"""
+        return self.stability.traction_force(self.demand.mass.total, slope)
+
     @property
     def powertrain(self) -> Powertrain | None:
         """The chosen motor, its count and ratio (None before or without a motor)."""

@@ -183,9 +183,9 @@ def _stability_and_demand(
 def _motor_step(design: Design, catalogue: Catalogue) -> Design:
     from evcalc.sizing.motor_select import candidate_motors, choose_motor
 
-    spec, mass = design.spec, design.demand.mass.total
+    spec = design.spec
     motors = candidate_motors(spec, catalogue, design.spec_file)
-    traction = design.stability.traction_force(mass, 0.0)
+    traction = design.traction(0.0)
     choice = choose_motor(
         spec, design.demand, motors, traction, design.drive_cycle, catalogue.cells
     )
@@ -210,14 +210,8 @@ def _with_choices(designs: Sequence[Design], choices: Sequence[MotorChoice]) -> 
     trains = [p for k in chosen if (p := out[k].powertrain) is not None]
     motor, count = trains[0].motor, trains[0].count
     assert all(p.motor is motor for p in trains)  # one motor, one vehicle
-    mass = first.demand.mass.total
     found = performances(
-        motor,
-        count,
-        [p.ratio for p in trains],
-        first.spec,
-        first.demand,
-        lambda s: first.stability.traction_force(mass, s),
+        motor, count, [p.ratio for p in trains], first.spec, first.demand, first.traction
     )
     for k, train, perf in zip(chosen, trains, found, strict=True):
         d = out[k]
@@ -292,14 +286,8 @@ def _checked(design: Design, cycle: Cycle, pack: Pack | None) -> CycleCheck:
     powertrain = design.powertrain
     assert powertrain is not None
     storage = None if pack is None else pack.storage
-    mass = design.demand.mass
     return check_design(
-        design.spec,
-        cycle,
-        mass,
-        powertrain,
-        storage,
-        lambda slope: design.stability.traction_force(mass.total, slope),
+        design.spec, cycle, design.demand.mass, powertrain, storage, design.traction
     )
 
 
@@ -309,14 +297,7 @@ def _driven(design: Design, check: CycleCheck) -> CycleCheck:
 
     powertrain = design.powertrain
     assert powertrain is not None
-    mass = design.demand.mass
-    return with_driven(
-        check,
-        design.spec,
-        mass,
-        powertrain,
-        lambda slope: design.stability.traction_force(mass.total, slope),
-    )
+    return with_driven(check, design.spec, design.demand.mass, powertrain, design.traction)
 
 
 def designs_at_ratios(
@@ -337,7 +318,7 @@ def designs_at_ratios(
     base = _stability_and_demand(spec, spec_file, steps, 0.0, cycle)
     catalogue = load_catalogue(catalogue_files(spec, spec_file, extra_catalogues))
     (motor,) = candidate_motors(spec, catalogue, spec_file).values()
-    traction = base.stability.traction_force(base.demand.mass.total, 0.0)
+    traction = base.traction(0.0)
     at = np.asarray(ratios, dtype=np.float64)
     choices = choose_at(spec, base.demand, motor, at, traction, cycle, catalogue.cells)
     designs = [

@@ -84,3 +84,9 @@ def fmt(x: float, digits: int = 4) -> str:
 
 def at_time(t: float) -> str:
     return f"at {t:.0f} s"
+
+
+def runs_failure(owned: tuple[Finding, ...]) -> str | None:
+    """The message of a rule that owns a cycle's runs of violating steps: the first run's
+    sentence and how many there are (None when it owns none)."""
+    return None if not owned else f"{owned[0].message} ({len(owned)} stretch(es) in all)"

@@ -17,6 +17,7 @@ from evcalc.rules.judged import (
     Skip,
     at_time,
     fmt,
+    runs_failure,
     stated,
 )
 from evcalc.rules.stability_motor import cycle_check
@@ -262,7 +263,7 @@ def _trace(ctx: Context, _: float | None, owned: Owned) -> Outcome:
         f"falls up to {fmt(worst, 3)} km/h behind {c.cycle.name}; "
         f"{fmt(tolerance, 3)} km/h tolerated",
         owns=owned,
-        failure=None if not owned else f"{owned[0].message} ({len(owned)} stretch(es) in all)",
+        failure=runs_failure(owned),
     )
 
 
@@ -288,7 +289,7 @@ def _traction(ctx: Context, _: float | None, owned: Owned) -> Outcome:
         f"{fmt(need)} N of tractive force on {c.cycle.name} {when}; the driven tyres give "
         f"{fmt(give)} N there",
         owns=owned,
-        failure=None if not owned else f"{owned[0].message} ({len(owned)} stretch(es) in all)",
+        failure=runs_failure(owned),
     )
 
 

@@ -19,6 +19,7 @@ from evcalc.rules.judged import (
     Skip,
     at_time,
     fmt,
+    runs_failure,
     stated,
 )
 from evcalc.units import KMH, RPM
@@ -180,7 +181,7 @@ def _peak_torque(ctx: Context, _: float | None, owned: Owned) -> Outcome:
         f"{fmt(float(torque[i]))} N m needed on {c.cycle.name} {at_time(float(tr.time[0][i]))} "
         f"at {fmt(speed)} rpm; the peak envelope gives {fmt(float(available[i]))} N m there",
         owns=owned,
-        failure=None if not owned else f"{owned[0].message} ({len(owned)} stretch(es) in all)",
+        failure=runs_failure(owned),
     )
 
 

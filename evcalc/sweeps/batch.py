@@ -22,7 +22,6 @@ from __future__ import annotations
 import hashlib
 import json
 from collections import OrderedDict
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
@@ -326,15 +325,14 @@ def _usable(group: _Group, series: int) -> tuple[float, float, float]:
     found = group.windows.get(series)
     if found is not None:
         return found
-    from evcalc.storage import soc_window, string_usable_energy, voltage_limit
+    from evcalc.storage import CellPack
 
-    cell, b = group.cell, group.spec.battery
-    window = group.motor.voltage_range
-    values = (
-        string_usable_energy(cell, series, window, b.usable_fraction),
-        voltage_limit(cell, series, window),
-        soc_window(cell, series, window, b.usable_fraction)[1],
+    b = group.spec.battery
+    # one string of the group's cell: the storage record's own figures
+    string = CellPack(
+        group.cell, series, 1, group.motor.voltage_range, b.usable_fraction, b.pack_mass_factor
     )
+    values = (string.usable_energy, string.voltage_limit, string.soc_low)
     group.windows[series] = values
     return values
 
@@ -410,7 +408,7 @@ def _pack_columns(
         group.steps = steps(cycle.time, cycle.speed, cycle.grade)
     demand_masses = [p.demand.mass for p in designed]
     # each pair's tyre limit at the cycle's grades, a row per design
-    grips = [tyre_grip(group.steps.grade, _traction_of(p)) for p in designed]
+    grips = [tyre_grip(group.steps.grade, p.traction) for p in designed]
     grip = np.concatenate([grips[u] for u in pair_rows.tolist()])
     designs = design_batch(
         spec,
@@ -468,17 +466,7 @@ def _cycle_violations(group: _Group, pair: Design, series: int, parallel: int) -
     )
     mass = pair.demand.mass
 
-    traction = _traction_of(pair)
+    traction = pair.traction
     check = check_design(pair.spec, cycle, mass, powertrain, storage, traction)
     check = with_driven(check, pair.spec, mass, powertrain, traction)
     return [v.finding for v in check.violations]
-
-
-def _traction_of(design: Design) -> Callable[[float], float]:
-    """The design's tyre limit on a slope, from its stability step. [N]"""
-    total = design.demand.mass.total
-
-    def traction(slope: float) -> float:
-        return design.stability.traction_force(total, slope)
-
-    return traction
