@@ -5,6 +5,7 @@ rated point (rated power at base speed) with an efficiency there give the law of
 :mod:`evcalc.physics.losses`; no fields of its own.
 """
 
+import functools
 from typing import Protocol
 
 import numpy as np
@@ -63,11 +64,7 @@ class LossLaw:
         eta = self.efficiency if efficiency is None else efficiency
         if not isinstance(eta, float):
             return None
-        shares, brushed = losses.LOSS_SHARES[self.type], self.type == "brushed-dc"
-        law = losses.rated_loss_law(
-            shares, brushed, self.voltage, self.base_speed, self.rated_power, eta
-        )
-        return losses.LossCoefficients(*(float(c) for c in law))
+        return _law(self.type, self.voltage, self.base_speed, self.rated_power, eta)
 
     def loss_at(self: _Rated, speed: ArrayLike, torque: ArrayLike) -> FloatArray:
         """Loss of the motor and its controller at operating points. [W]
@@ -78,3 +75,15 @@ class LossLaw:
         """
         shaft = np.asarray(torque, dtype=np.float64) * np.asarray(speed, dtype=np.float64)
         return self.electrical_power(speed, torque) - shaft
+
+
+@functools.lru_cache(maxsize=1024)
+def _law(
+    kind: str, voltage: float, base_speed: float, rated_power: float, efficiency: float
+) -> losses.LossCoefficients:
+    """The law of :meth:`LossLaw.loss_coefficients` for one rated point, worked out once per
+    point: the motor step asks it at every operating point of every ratio (a pure function
+    of the figures, so an entry copied with another efficiency gets its own)."""
+    shares, brushed = losses.LOSS_SHARES[kind], kind == "brushed-dc"
+    law = losses.rated_loss_law(shares, brushed, voltage, base_speed, rated_power, efficiency)
+    return losses.LossCoefficients(*(float(c) for c in law))
