@@ -109,6 +109,8 @@ _UNITS: dict[str, tuple[str, str, dict[str, float]]] = {
     "angle": ("an angle", "5.7 deg", {"rad": 1.0, "deg": DEGREE, "°": DEGREE}),
     # grade: rise over run; "%" is percent of run, an angle is converted with tan
     "slope": ("a slope (rise over run)", "10 %", {"%": 0.01}),
+    # a share of a whole (an efficiency, a state of charge): "90 %" is 0.9
+    "fraction": ("a fraction", "90 %", {"%": 0.01}),
     "count": ("a number", "0.9", {}),
 }
 
@@ -122,7 +124,11 @@ class UnitError(ValueError):
     """A quantity could not be read: wrong syntax or a unit of the wrong kind."""
 
 
-_BARE = {"charge": "in coulombs", "slope": "as a fraction (0.1 for 10 %)"}
+_BARE = {
+    "charge": "in coulombs",
+    "slope": "as a fraction (0.1 for 10 %)",
+    "fraction": "(0.9 for 90 %)",
+}
 """What a bare number is read as, for the kinds without a unit of factor 1 in their table."""
 
 

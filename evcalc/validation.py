@@ -48,6 +48,7 @@ _SANE: dict[str, tuple[float, float]] = {
     "inertia": (1e-12, 1e6),
     "torque_constant": (1e-6, 1e3),
     "slope": (1e-9, 1e3),
+    "fraction": (1e-9, 1e6),
     "count": (1e-9, 1e6),
 }
 _DEGREE = 0.017453292519943295
@@ -55,11 +56,14 @@ _DEGREE = 0.017453292519943295
 
 def _show(value: float, kind: str) -> str:
     """A bound as a file writes it: an angle in degrees, a slope in per cent (its SI value is
-    the fraction, rise over run), else the SI number (the unit said after it)."""
+    the fraction, rise over run), a fraction with its per cent, else the SI number (the unit
+    said after it)."""
     if kind == "angle":
         return f"{value / _DEGREE:g} deg"
     if kind == "slope":
         return f"{value * 100:g} %"
+    if kind == "fraction":
+        return f"{value:g} ({value * 100:g} %)"
     return f"{value:g}"
 
 
@@ -81,7 +85,7 @@ def _bound_text(
 def _expected(kind: str, bounds: str) -> str:
     what = "a number" if kind == "count" else describe(kind)
     unit = next(iter(unit_names(kind)), "")
-    where = f" (in {unit})" if unit and kind not in ("angle", "count", "slope") else ""
+    where = f" (in {unit})" if unit and kind not in ("angle", "count", "slope", "fraction") else ""
     return f"expected {what}, {bounds}{where}" if bounds else f"expected {what}"
 
 

@@ -123,5 +123,19 @@ def test_the_unit_an_error_names_is_the_one_a_bare_number_is_read_in(kind: str) 
         assert "as a fraction" in text
         assert parse_quantity("10 %", kind) == pytest.approx(parse_quantity(0.1, kind))
         return
+    if kind == "fraction":
+        assert "(0.9 for 90 %)" in text
+        assert parse_quantity("90 %", kind) == pytest.approx(parse_quantity(0.9, kind))
+        return
     named = text.split(" in ", 1)[1].split(" or a string", 1)[0]
     assert parse_quantity(f"2.5 {named}", kind) == pytest.approx(parse_quantity(2.5, kind))
+
+
+def test_a_fraction_is_read_in_per_cent_too() -> None:
+    """A user trial wrote ``usable_fraction = "82 %"`` and was told that '%' is a slope unit: a
+    fraction (an efficiency, a state of charge, a usable share) takes per cent, 82 % being
+    0.82; other units are still refused."""
+    assert parse_quantity("82 %", "fraction") == pytest.approx(0.82)
+    assert parse_quantity(0.82, "fraction") == pytest.approx(0.82)
+    with pytest.raises(UnitError, match="'kg' is a mass unit"):
+        parse_quantity("82 kg", "fraction")

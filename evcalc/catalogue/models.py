@@ -85,7 +85,7 @@ Current = Annotated[float, Q("current", gt=0)]
 CurrentOrZero = Annotated[float, Q("current", ge=0)]
 Resistance = Annotated[float, Q("resistance", gt=0)]
 Length = Annotated[float, Q("length", gt=0)]
-Fraction = Annotated[float, Q("count", gt=0, le=1)]
+Fraction = Annotated[float, Q("fraction", gt=0, le=1)]
 Ratio = Annotated[float, Q("count", gt=0)]
 Price = Annotated[float, Q("count", ge=0)]
 
@@ -108,7 +108,7 @@ ConstantEfficiency = Fraction
 class EfficiencyTable(_Model):
     """Efficiency over output power as a fraction of peak power (linear between points)."""
 
-    power_fraction: tuple[Annotated[float, Q("count", ge=0, le=1)], ...] = Field(
+    power_fraction: tuple[Annotated[float, Q("fraction", ge=0, le=1)], ...] = Field(
         description="output power / peak power, strictly ascending, in [0, 1]"
     )
     efficiency: tuple[Fraction, ...] = Field(description="efficiency at each fraction, (0, 1]")
@@ -174,7 +174,7 @@ def _efficiency_kind(value: Any) -> str | None:
 
 
 Efficiency = Annotated[
-    Annotated[float, Q("count", gt=0, le=1), Tag("constant")]
+    Annotated[float, Q("fraction", gt=0, le=1), Tag("constant")]
     | Annotated[EfficiencyTable, Tag("table")]
     | Annotated[EfficiencyMap, Tag("map")],
     Discriminator(
@@ -480,7 +480,7 @@ _OCV_END_TOLERANCE = 0.01
 class OcvTable(_Model):
     """A cell's measured open-circuit voltage over state of charge (linear between points)."""
 
-    soc: tuple[Annotated[float, Q("count", ge=0, le=1)], ...] = Field(
+    soc: tuple[Annotated[float, Q("fraction", ge=0, le=1)], ...] = Field(
         description="state of charge, strictly ascending from 0 (empty) to 1 (full)"
     )
     voltage: tuple[Voltage, ...] = Field(

@@ -46,9 +46,9 @@ class Powertrain(Table):
     )
     drivetrain_efficiency: Fraction = 0.95
     motor_efficiency: Annotated[
-        float | Literal["catalogue"], Q("count", gt=0, le=1, auto="catalogue")
+        float | Literal["catalogue"], Q("fraction", gt=0, le=1, auto="catalogue")
     ] = "catalogue"
-    regen: Annotated[float, Q("count", ge=0, le=1)] = 1.0
+    regen: Annotated[float, Q("fraction", ge=0, le=1)] = 1.0
     auxiliary_power: Annotated[float, Q("power", ge=0)] = 0.0
     controller_current_limit: Annotated[
         float | Literal["auto"], Q("current", gt=0, auto="auto")
@@ -62,7 +62,7 @@ class Powertrain(Table):
         "the pack's series count and its lowest terminal voltage (the usable energy's lower "
         "end); default: the motor entry's voltage_range (its nominal +-20 % when it gives none)",
     )
-    charger_efficiency: Annotated[float, Q("count", gt=0, le=1)] | None = Field(
+    charger_efficiency: Annotated[float, Q("fraction", gt=0, le=1)] | None = Field(
         default=None,
         description="the charger's efficiency, plug to cells: the cycle's plug-side energy is "
         "the energy drawn from the cells divided by it (to set beside EPA's and WLTP's plug "

@@ -65,12 +65,21 @@ def test_the_sheet_shows_both_figures(tmp_path: Path) -> None:
     )
 
 
+def test_a_charger_efficiency_in_per_cent_is_the_same_fraction(tmp_path: Path) -> None:
+    """"88 %" is 0.88: the plug-side figure is the cells' over 0.88 (a fraction takes per cent)."""
+    code, out, err = run("cycle", str(with_charger(tmp_path, '"88 %"')), "--json")
+    assert code == 0, err
+    cycle = json.loads(out)["cycle"]
+    assert cycle["plug_wh_per_km"] == pytest.approx(cycle["battery_wh_per_km"] / 0.88, rel=1e-12)
+
+
 @pytest.mark.parametrize(
     ("value", "says"),
     [
         ("0", "positive and at most 1"),
         ("1.2", "at most 1"),
-        ('"90 %"', "expected a number"),
+        ('"190 %"', "at most 1 (100 %)"),
+        ('"90 kg"', "'kg' is a mass unit; expected a fraction"),
         ("nan", ""),
     ],
 )
