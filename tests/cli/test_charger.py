@@ -66,7 +66,7 @@ def test_the_sheet_shows_both_figures(tmp_path: Path) -> None:
 
 
 def test_a_charger_efficiency_in_per_cent_is_the_same_fraction(tmp_path: Path) -> None:
-    """"88 %" is 0.88: the plug-side figure is the cells' over 0.88 (a fraction takes per cent)."""
+    """ "88 %" is 0.88: the plug-side figure is the cells' over 0.88 (a fraction takes per cent)."""
     code, out, err = run("cycle", str(with_charger(tmp_path, '"88 %"')), "--json")
     assert code == 0, err
     cycle = json.loads(out)["cycle"]
