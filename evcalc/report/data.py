@@ -38,6 +38,23 @@ def _rpm(value: float | None) -> float | None:
     return None if value is None else _num(value / RPM)
 
 
+def rotors_mass(design: Design) -> float | None:
+    """The chosen motors' rotors as a mass at the wheels at the chosen ratio, n J i^2 / r^2,
+    which the acceleration and the cycle's inertia force add to the effective mass; None where
+    no motor and ratio are chosen or the motor's entry gives no ``rotor_inertia`` (then no
+    rotor is in the inertia force). [kg]"""
+    from evcalc.physics.roadload import rotor_equivalent_mass
+
+    choice = design.motor
+    if choice is None or choice.motor is None or choice.ratio is None:
+        return None
+    inertia = choice.motor.rotor_inertia
+    if inertia is None:
+        return None
+    radius = design.spec.vehicle.wheel_radius
+    return float(rotor_equivalent_mass(inertia, choice.ratio, radius, choice.motor_count))
+
+
 def mass_dict(mass: MassBreakdown, design: Design | None = None) -> dict[str, Any]:
     # pack_kg: the sized pack's mass, whether or not the curb mass already holds it; without a
     # pack, the pack's share of the stored mass carried (a bank's is the supercap section's)
@@ -53,6 +70,7 @@ def mass_dict(mass: MassBreakdown, design: Design | None = None) -> dict[str, An
         "motor_beyond_kg": _num(mass.motor),
         "total_kg": _num(mass.total),
         "effective_kg": _num(mass.effective),
+        "rotors_kg": None if design is None else _num(rotors_mass(design)),
         "rotating_mass_estimated": mass.rotating_mass_estimated,
         "acceleration_total_kg": _num(
             mass.total if design is None else design.demand.launch_mass.total

@@ -14,6 +14,7 @@ from evcalc.design import Design
 from evcalc.findings.record import Finding, soc_words
 from evcalc.physics.roadload import DEFAULT_ROTATING_MASS_FACTOR
 from evcalc.report.bank import render_bank
+from evcalc.report.data import rotors_mass
 from evcalc.report.inputs import fmt_speed, render_inputs
 from evcalc.report.sheet import Printer, Sheet, esc, fmt
 from evcalc.sizing.demand import POINT_ORDER, Demand, OperatingPoint
@@ -59,6 +60,15 @@ def render_mass(design: Design, console: Printer) -> None:
         else ""
     )
     t.add_row(f"effective (with rotating parts){estimate}", fmt(m.effective, digits=5))
+    choice = design.motor
+    if choice is not None and choice.motor is not None and choice.ratio is not None:
+        rotors = rotors_mass(design)
+        if rotors is None:
+            t.add_row(
+                "motor rotors (J i^2 / r^2): not counted, the entry gives no rotor_inertia", "-"
+            )
+        else:
+            t.add_row("motor rotors at the ratio (J i^2 / r^2), added to it", fmt(rotors, digits=5))
     console.print(t)
 
 

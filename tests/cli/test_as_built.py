@@ -57,3 +57,27 @@ def test_size_reports_the_fixed_design_with_its_pack_and_cycle(tmp_path: Path) -
     code, out, _ = invoke("cycle", str(spec), "--json")
     again = json.loads(out)["cycle"]["battery_wh_per_km"]
     assert again == pytest.approx(data["cycle"]["battery_wh_per_km"], rel=1e-12)
+
+
+def test_the_mass_names_the_motor_rotors_counted_or_not(tmp_path: Path) -> None:
+    """A user trial found the motor's rotor inertia left out without a word where the entry
+    gives none: the mass says the rotors' share, n J i^2 / r^2 at the ratio, or that it is not
+    counted (``rotors_kg`` null)."""
+    radius = 0.3  # specs/city-car.toml's wheel_radius
+    rotor = write_spec(
+        tmp_path,
+        "rotor",
+        FIXED | {"powertrain.motor": '"emrax-228-hv"', "powertrain.gear_ratio": "4.0"},
+    )
+    code, out, err = invoke("size", str(rotor), "--json")
+    assert code in (0, 1), err
+    # EMRAX 228 HV: 0.0252 kg m^2 (its catalogue entry), one motor through 4 : 1
+    assert json.loads(out)["mass"]["rotors_kg"] == pytest.approx(0.0252 * 4.0**2 / radius**2)
+    code, out, err = invoke("size", str(rotor))
+    assert "motor rotors at the ratio (J i^2 / r^2), added to it" in out
+    unknown = write_spec(tmp_path, "unknown", FIXED)  # vw-app310: no rotor_inertia given
+    code, out, err = invoke("size", str(unknown), "--json")
+    assert code in (0, 1), err
+    assert json.loads(out)["mass"]["rotors_kg"] is None
+    code, out, err = invoke("size", str(unknown))
+    assert "motor rotors (J i^2 / r^2): not counted, the entry gives no rotor_inertia" in out
