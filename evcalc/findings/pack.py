@@ -129,14 +129,31 @@ writes(
     "battery.parallel",
     "fewer strings than the peak current needs",
 )(_strings("peak current"))
-writes(
+
+
+@writes(
     "pack.regen-current",
     "pack",
     "",
     "at least",
     "battery.parallel",
     "fewer strings than the regen current needs",
-)(_strings("regen current"))
+)
+@_pack
+def _regen_strings(f: Finding) -> str:
+    cycle = f.facts.get("cycle")
+    fed = (
+        f"the peak regeneration on {cycle}"
+        if cycle is not None
+        else "a long descent at the motors' rated power"
+    )
+    return (
+        f"regen current needs {figure(f.limit):.0f} in parallel, the spec fixes "
+        f"{figure(f.value):.0f}: {f.facts['current']:.4g} A fed back at {fed} "
+        f"({f.facts['power'] / 1000:.3g} kW, at the nominal {f.facts['voltage']:.4g} V), "
+        f"against the {f.facts['cell_limit']:.3g} A a string takes (the cells' max charge "
+        "current)"
+    )
 
 
 @writes(

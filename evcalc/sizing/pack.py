@@ -157,6 +157,9 @@ class Pack(NamedTuple):
     """State of charge the peak and the sustained powers are judged at: ``soc_low``, or the
     spec's ``battery.peak_power_soc`` above it (``voltage_low`` is the open-circuit voltage
     there). [-]"""
+    regen_cycle: str | None = None
+    """The drive cycle whose peak regeneration ``regen_power`` is; None: a long descent at the
+    motors' rated power (no cycle), or no regeneration."""
 
     @property
     def cells(self) -> int:
@@ -277,15 +280,24 @@ def window_findings(
     return []
 
 
-def count_findings(n_energy: int, n_current: int, n_regen: int, parallel: int) -> list[Finding]:
+def count_findings(needs: Pack, parallel: int) -> list[Finding]:
     """A fixed parallel count against the strings the energy, the peak current and the regen
-    current need, each short one a violation."""
-    needs = (
-        ("pack.energy", n_energy),
-        ("pack.peak-current", n_current),
-        ("pack.regen-current", n_regen),
+    current of ``needs`` need, each short one a violation; the regen current's with what it
+    was judged on (the current and power fed back, the nominal voltage, a string's limit,
+    the cycle)."""
+    regen: dict[str, object] = {
+        "current": needs.regen_current,
+        "power": needs.regen_power,
+        "voltage": needs.voltage_nominal,
+        "cell_limit": needs.cell.max_charge_current,
+        "cycle": needs.regen_cycle,
+    }
+    counts: tuple[tuple[str, int, dict[str, object]], ...] = (
+        ("pack.energy", needs.n_energy, {}),
+        ("pack.peak-current", needs.n_current, {}),
+        ("pack.regen-current", needs.n_regen, regen),
     )
-    return [Finding(code, parallel, n) for code, n in needs if n > parallel]
+    return [Finding(code, parallel, n, facts) for code, n, facts in counts if n > parallel]
 
 
 def sag_findings(
@@ -492,6 +504,7 @@ def size_pack(
         heat_at_peak=float(bp.heat_power(r_pack, peak_current)),
         regen_power=regen_power,
         regen_current=regen_power / v_nom,
+        regen_cycle=None if cycle is None or regen_power == 0.0 else cycle.name,
         window=window,
         need=need,
         findings=tuple(findings),
@@ -525,7 +538,7 @@ def at_parallel(
         sags = np.asarray(bp.terminal_voltage(v_low, r_pack, bp.pack_current(peak, v_low, r_pack)))
     out = []
     for k, n in enumerate(parallel):
-        found = count_findings(needs.n_energy, needs.n_current, needs.n_regen, n)
+        found = count_findings(needs, n)
         if peak > 0:
             found += sag_findings(
                 peak,

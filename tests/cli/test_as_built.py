@@ -5,6 +5,7 @@ verdicts say; what it misses is named beside the cycle's figures."""
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -81,3 +82,28 @@ def test_the_mass_names_the_motor_rotors_counted_or_not(tmp_path: Path) -> None:
     assert json.loads(out)["mass"]["rotors_kg"] is None
     code, out, err = invoke("size", str(unknown))
     assert "motor rotors (J i^2 / r^2): not counted, the entry gives no rotor_inertia" in out
+
+
+def test_a_fixed_pack_short_of_regen_strings_says_on_what_it_was_judged(tmp_path: Path) -> None:
+    """A user trial read "regen current needs 2 in parallel" under a cycle that found no
+    violation: the pack step judges the peak regeneration of the spec's own cycle at the
+    nominal voltage, and now says so, with the figures its count follows from."""
+    spec = write_spec(tmp_path, "regen", FIXED | {"battery.parallel": "2"})
+    code, out, err = invoke("size", str(spec), "--json")
+    assert code == 1, err
+    data = json.loads(out)
+    (found,) = [f for f in data["findings"] if f["code"] == "pack.regen-current"]
+    facts = found["facts"]
+    pack = data["pack"]
+    assert facts["cycle"] == "nedc"  # the city car's requirements.cycle
+    assert facts["power"] == pytest.approx(pack["regen_power_w"])
+    assert facts["voltage"] == pytest.approx(pack["voltage_nominal_v"])
+    assert facts["current"] == pytest.approx(facts["power"] / facts["voltage"])
+    # strings: the current over what one string of the cell takes, rounded up
+    assert found["limit"] == math.ceil(facts["current"] / facts["cell_limit"])
+    assert found["value"] == 2
+    assert (
+        f"regen current needs {found['limit']:.0f} in parallel, the spec fixes 2: "
+        f"{facts['current']:.4g} A fed back at the peak regeneration on nedc" in found["message"]
+    )
+    assert f"at the nominal {facts['voltage']:.4g} V" in found["message"]
