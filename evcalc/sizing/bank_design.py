@@ -28,7 +28,7 @@ from evcalc.errors import InputError
 from evcalc.findings import Finding, violations
 from evcalc.physics import supercap as sc
 from evcalc.sizing.bank import MOST_STRINGS, BankNeeds, BankSize, most_in_series, size_bank
-from evcalc.sizing.pack import CycleDemand
+from evcalc.sizing.pack import ONE_STRING, CycleDemand
 from evcalc.units import WATT_HOUR
 
 if TYPE_CHECKING:
@@ -322,7 +322,7 @@ def size_spec_bank(
         binding = size.binding
         limited_by = binding[0] if binding else "the cycle check"
         if size.parallel == 1 and len(binding) == len(size.strings_for):
-            limited_by = "one string meets every need"
+            limited_by = ONE_STRING
     if (fixed_m is None or fixed_n is None) and curb_bank_mass(spec) is None:
         found.append(Finding("bank.curb-mass-open", size.mass))
     if hybrid and needs.peak_power <= 0.0:

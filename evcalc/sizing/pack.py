@@ -49,6 +49,10 @@ from evcalc.units import KMH, WATT_HOUR
 _PEAK_EVENT = 10.0  # s: how long a peak (acceleration, hill start) lasts, for pulse ratings
 
 
+ONE_STRING = "one string meets every need"
+"""What sets a parallel count of one that no need asks more of: no need binds (a pack's or a
+bank's ``limited_by``)."""
+
 WINDOW_SOURCES: dict[str, str] = {
     "spec": "powertrain.controller_voltage_range",
     "catalogue": "the motor's catalogue range",
@@ -452,6 +456,8 @@ def size_pack(
     else:
         limited_by = max(counts, key=lambda k: counts[k])
         parallel = max(1, counts[limited_by])
+        if counts[limited_by] <= 1:
+            limited_by = ONE_STRING  # the series count sets the pack's energy
         if parallel_at_least > parallel:
             parallel, limited_by = parallel_at_least, "the drive-cycle check"
 

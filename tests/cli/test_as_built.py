@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from tests.conftest import ROOT
 from tests.sweep.helpers import FIXED, invoke, write_spec
 
 # the city car as sized, with a 20 kW motor in place of its own (the issue's "1200 kg car with
@@ -107,3 +108,20 @@ def test_a_fixed_pack_short_of_regen_strings_says_on_what_it_was_judged(tmp_path
         f"{facts['current']:.4g} A fed back at the peak regeneration on nedc" in found["message"]
     )
     assert f"at the nominal {facts['voltage']:.4g} V" in found["message"]
+
+
+def test_a_single_string_no_need_binds_is_said_so() -> None:
+    """A user trial's i3 took 115s1p of 94 Ah cells, "set by energy", where one string held
+    twice the energy needed: the series count set it. A count of one that no need asks more
+    of is "one string meets every need" (the city car's candidate packs of large cells)."""
+    code, out, err = invoke("size", str(ROOT / "specs" / "city-car.toml"), "--json")
+    assert code == 0, err
+    candidates = json.loads(out)["pack"]["candidates"]
+    single = [c for c in candidates if c["parallel"] == 1]
+    assert single, "the city car's catalogue has cells of which one string suffices"
+    assert {c["limited_by"] for c in single} == {"one string meets every need"}
+    assert all(
+        c["limited_by"] != "one string meets every need"
+        for c in candidates
+        if c["parallel"] and c["parallel"] > 1
+    )

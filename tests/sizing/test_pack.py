@@ -746,7 +746,10 @@ def test_parallel_is_the_largest_need(spec_file: str, p: dict[str, Any]) -> None
     }
     # (the pack as sized, before the cycle check may add strings)
     assert pack.parallel == max(needs.values())
-    assert needs[pack.limited_by] == pack.parallel
+    if pack.parallel == 1:  # no need asks more than one string: none binds
+        assert pack.limited_by == "one string meets every need"
+    else:
+        assert needs[pack.limited_by] == pack.parallel
     # feasible, unless the pack outweighs the vehicle
     for found in violations(pack.findings):
         assert found.code == "pack.curb-mass"
