@@ -137,6 +137,23 @@ def _class_top_speed(f: Finding) -> str:
     )
 
 
+@writes(
+    "demand.class-wheel-radius",
+    "demand",
+    "m",
+    "at most",
+    "vehicle.wheel_radius",
+    "the wheel radius is past the largest of the vehicles of its class",
+    severity="warning",
+)
+def _class_wheel_radius(f: Finding) -> str:
+    return (
+        f"{_of_class(f)} on wheels of {figure(f.value):.4g} m radius goes past the "
+        f"{figure(f.limit):.4g} m of the largest of its class ({f.facts['source']}); check "
+        "vehicle.wheel_radius: a radius, not a diameter or a rim size"
+    )
+
+
 # -- motor -------------------------------------------------------------------------------------
 
 

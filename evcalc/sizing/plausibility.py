@@ -109,6 +109,9 @@ class VehicleClass(NamedTuple):
     max_top_speed: float | None
     """The top speed vehicles of the class may (or, for cars, do) reach. [m/s]"""
     top_speed_source: str
+    max_wheel_radius: float | None = None
+    """The largest wheel radius of the class's vehicles (unloaded). [m]"""
+    wheel_radius_source: str = ""
 
 
 CLASSES = (
@@ -142,6 +145,9 @@ CLASSES = (
         "the Rimac Nevera, 0-100 km/h in 1.97 s, Rimac",
         412 * KMH,
         "the Rimac Nevera's 412 km/h, Rimac",
+        # a 35 in tyre's diameter, halved: 35 x 25.4 mm / 2
+        35 * 0.0254 / 2,
+        "the GMC Hummer EV's 35-inch tyres, GMC",
     ),
 )
 """The classes, heaviest first. Four-wheelers only: lighter ones (quadricycles, carts,
@@ -160,7 +166,8 @@ def vehicle_class(spec: Spec, demand: Demand) -> VehicleClass | None:
 def class_warnings(spec: Spec, demand: Demand) -> list[Finding]:
     """Warnings (the design is judged as given) where the requirements go past what the
     vehicles of its class do: the 0-to-v average acceleration (or the launch rate) and the
-    top speed (the burst one when asked)."""
+    top speed (the burst one when asked); and a wheel radius past the largest of the class's
+    (most likely a rim size or a diameter given as the radius)."""
     cls = vehicle_class(spec, demand)
     if cls is None:
         return []
@@ -185,4 +192,8 @@ def class_warnings(spec: Spec, demand: Demand) -> list[Finding]:
     if cls.max_top_speed is not None and top > cls.max_top_speed * (1 + 1e-9):
         more = {"source": cls.top_speed_source}
         out.append(Finding("demand.class-top-speed", top, cls.max_top_speed, facts | more, key=key))
+    radius = spec.vehicle.wheel_radius
+    if cls.max_wheel_radius is not None and radius > cls.max_wheel_radius * (1 + 1e-9):
+        more = {"source": cls.wheel_radius_source}
+        out.append(Finding("demand.class-wheel-radius", radius, cls.max_wheel_radius, facts | more))
     return out

@@ -196,3 +196,23 @@ def test_the_report_says_a_design_is_past_its_class(tmp_path: Path) -> None:
     )
     codes = {f["code"]: f["severity"] for f in data["findings"]}
     assert codes["demand.class-top-speed"] == "warning"
+
+
+def test_a_wheel_radius_past_any_car_s_is_warned(tmp_path: Path) -> None:
+    """A user trial gave a BMW i3's wheel_radius as "19 in", its rim size: 0.4826 m, past the
+    largest car tyre (the GMC Hummer EV's 35 in, 0.4445 m radius): a warning, the design
+    judged as given; the city car's own 0.30 m is not warned."""
+    text = (ROOT / "specs" / "city-car.toml").read_text()
+    spec = tmp_path / "rim.toml"
+    spec.write_text(text.replace('wheel_radius = "0.30 m"', 'wheel_radius = "19 in"', 1))
+    result = runner.invoke(app, ["size", str(spec), "--json"])
+    assert result.exit_code in (0, 1), result.stderr
+    findings = json.loads(result.stdout)["findings"]
+    found = [f for f in findings if f["code"] == "demand.class-wheel-radius"]
+    assert len(found) == 1
+    assert found[0]["severity"] == "warning"
+    assert found[0]["value"] == pytest.approx(19 * 0.0254)
+    assert found[0]["limit"] == pytest.approx(35 * 0.0254 / 2)
+    result = runner.invoke(app, ["size", str(ROOT / "specs" / "city-car.toml"), "--json"])
+    codes = [f["code"] for f in json.loads(result.stdout)["findings"]]
+    assert "demand.class-wheel-radius" not in codes
