@@ -92,14 +92,14 @@ def _robot(spec: Spec, path: Path, catalogues: Sequence[Path]) -> Outcome:
 
 
 def _bad_input(path: Path, exc: EvcalcError) -> Outcome:
-    """The error, with the line of its key (or of the TOML syntax error) when the spec's
-    text has one."""
+    """The error, with the line of its key (or of the TOML syntax error) when the file it
+    names (the spec, or a catalogue or cycle file the spec reads) has one."""
     from evcalc.toml_lines import spec_key_lines
 
     key = exc.key if isinstance(exc, InputError) else None
-    line = exc.line if isinstance(exc, InputError) and exc.file == str(path) else None
-    if line is None and key is not None and isinstance(exc, InputError) and exc.file == str(path):
-        lines = spec_key_lines(path)
+    line = exc.line if isinstance(exc, InputError) else None
+    if line is None and key is not None and isinstance(exc, InputError) and exc.file:
+        lines = spec_key_lines(exc.file)
         # the key itself, else the nearest table above it that the file writes
         parts = key.replace("[", ".[").split(".")
         for n in range(len(parts), 0, -1):

@@ -292,3 +292,27 @@ def test_a_toml_error_in_every_report_names_the_line_never_its_text(tmp_path: Pa
     code, out, err = run("check", str(leaky), "--format", "github")
     assert code == 2 and "line 2, column 25" in out + err
     assert "wJalr" not in out + err and "aws_secret" not in out + err
+
+
+def test_bad_input_in_a_catalogue_file_names_its_line(tmp_path: Path) -> None:
+    """A user trial's own cell file lacked a key: check --format json said "line": null. The
+    line is the catalogue file's own: the key's (a unit of the wrong kind), else its table's
+    (a missing key: the [[cell]] header)."""
+    a123 = (ROOT / "evcalc" / "catalogue" / "data" / "cells" / "a123.toml").read_text()
+    cells = tmp_path / "mycells.toml"
+    spec = tmp_path / "car.toml"
+    text = (ROOT / "specs" / "city-car.toml").read_text()
+    spec.write_text(text + '\n[catalogue]\ncells = ["mycells.toml"]\n')
+    broken = a123.replace('pulse_duration = "10 s"', 'pulse_duration = "10 kg"', 1)
+    cells.write_text(broken)
+    code, out, _ = run("check", str(spec), "--format", "json")
+    assert code == 2
+    (entry,) = json.loads(out)
+    line = broken.splitlines().index('pulse_duration = "10 kg"') + 1
+    assert entry["error"]["file"] == str(cells) and entry["error"]["line"] == line
+    missing = "\n".join(x for x in a123.splitlines() if not x.startswith("size = ")) + "\n"
+    cells.write_text(missing)
+    code, out, _ = run("check", str(spec), "--format", "json")
+    (entry,) = json.loads(out)
+    assert entry["error"]["key"] == "cell[0].size"
+    assert entry["error"]["line"] == missing.splitlines().index("[[cell]]") + 1
