@@ -19,3 +19,10 @@ def f64(x: ArrayLike) -> Array:
     if type(x) is np.ndarray and x.dtype is _FLOAT64:
         return x
     return np.asarray(x, dtype=np.float64)
+
+
+def some(mask: NDArray[np.bool_]) -> bool:
+    """Whether any element of a boolean array is True: ``mask.any()`` without the Python layer
+    numpy wraps that method in (the batch check asks it of a chunk's masks many times a
+    design; ``numpy.count_nonzero`` is one C call)."""
+    return bool(np.count_nonzero(mask))

@@ -65,6 +65,8 @@ class Steps(NamedTuple):
     """Sum of mean speed x duration. [m]"""
     vdt: Array
     """Mean speed x duration of each step: a force times it is the step's work. [m]"""
+    moving: NDArray[np.bool_]
+    """Where the mean speed is above 0: a step with both ends at rest is not. [-]"""
 
 
 def steps(time: ArrayLike, speed: ArrayLike, grade: ArrayLike | None = None) -> Steps:
@@ -103,6 +105,7 @@ def steps(time: ArrayLike, speed: ArrayLike, grade: ArrayLike | None = None) -> 
         duration=float(dt.sum()),
         distance=float(vdt.sum()),
         vdt=vdt,
+        moving=mean > 0.0,
     )
 
 

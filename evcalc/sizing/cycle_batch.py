@@ -63,7 +63,7 @@ from numpy.typing import NDArray
 from evcalc.catalogue.arrays import CellArrays, MotorArrays
 from evcalc.physics import battery, cycle, drivetrain, losses, roadload
 from evcalc.physics import motor as motor_physics
-from evcalc.physics._array import Array
+from evcalc.physics._array import Array, some
 from evcalc.physics.cycle import Steps
 from evcalc.sizing.batch_inputs import DesignBatch, PackBatch, driveline_mass, inertia_mass
 from evcalc.sizing.batch_run import chunked
@@ -273,7 +273,7 @@ def _per(x: Array) -> Array | float:
     if len(x) == 1:
         return float(x[0])
     first = float(x[0])
-    if not (x != first).any():
+    if not some(x != first):
         return first
     return np.asarray(x, dtype=np.float64)[:, None]
 
@@ -282,7 +282,9 @@ def _flat(x: Array | float, designs: int) -> Array:
     """A per-design result (a float, a column or a vector) as a vector of ``designs``."""
     if isinstance(x, np.ndarray) and x.size == designs:
         return x.reshape(designs)
-    return np.full(designs, float(x))
+    flat = np.empty(designs)
+    flat.fill(float(x))
+    return flat
 
 
 def _check_chunk(
@@ -320,7 +322,7 @@ def _check_chunk(
         wind_speed=_per(d.wind_speed),
         gravity=_per(d.gravity),
     )
-    force = np.where(v > 0.0, load.total, 0.0)
+    force = np.where(st.moving, load.total, 0.0)
     wheel_power = roadload.tractive_power(force, v)
     driving = force > 0.0
 
@@ -334,7 +336,7 @@ def _check_chunk(
     available = motor_physics.grid_torque(
         speed, motors.max_speed, motors.peak_curve, motors.peak_slope, k
     )
-    if speed_over.any():
+    if some(speed_over):
         available[speed_over] = 0.0
 
     # 3. torque: driving through the drivetrain; braking through the motors (their share, within
@@ -356,12 +358,12 @@ def _check_chunk(
     #    published table (power-fraction grid) or map ((speed, torque) grid) where it has one
     coef = motors.loss_coefficients(k, d.motor_efficiency)
     closed = ~np.isnan(coef.constant)
-    moving = v > 0.0
-    if closed.all():
+    moving = st.moving
+    if np.count_nonzero(closed) == n_d:
         shared = losses.LossCoefficients(*(_per(np.asarray(c)) for c in coef))
         electrical = shaft + losses.drive_loss(torque, speed, shared, moving) * _per(count[:, 0])
     else:
-        if not motors.has_map[k].any():
+        if not some(motors.has_map[k] > 0.0):
             efficiency = motor_physics.efficiency_from_power_grid(
                 shaft, motors.peak_power, motors.power_efficiency, motors.power_slope, k, count
             )
@@ -370,11 +372,11 @@ def _check_chunk(
                 speed, torque, motors.max_speed, motors.peak_torque, motors.efficiency, k
             )
         electrical = motor_physics.electrical_power(shaft, efficiency)
-        if closed.any():
+        if some(closed):
             known = losses.LossCoefficients(*(np.nan_to_num(c)[:, None] for c in coef))
             loss = losses.drive_loss(torque, speed, known, moving) * count
             electrical = np.where(closed[:, None], shaft + loss, electrical)
-    if not motors.regenerative[k].all():
+    if some(motors.regenerative[k] == 0.0):
         # a freewheel (mid-drive) decouples a motor that cannot regenerate: no torque, no loss
         coupled = (motors.regenerative[k] > 0.0)[:, None] | (torque > 0.0)
         electrical = np.where(coupled, electrical, 0.0)
@@ -459,7 +461,7 @@ def _check_chunk(
             battery_energy, pack_loss = bank.drawn + bank.unmet_energy, bank.loss
     none = np.zeros(n_d, dtype=np.intp)
     counts = {
-        kind: mask.sum(axis=1, dtype=np.intp) if mask.any() else none
+        kind: mask.sum(axis=1, dtype=np.intp) if some(mask) else none
         for kind, mask in violations.items()
     }
     counts["rms_torque"] = np.where(rms_over, len(dt), 0)
@@ -553,8 +555,8 @@ def _check_chunk(
         soc_end=soc_end,
         rms_torque=np.asarray(rms, dtype=np.float64),
         rated_torque=rated,
-        peak_terminal=np.max(terminal, axis=1),
-        peak_charge=np.maximum(-(np.min(terminal, axis=1) if least is None else least), 0.0),
+        peak_terminal=terminal.max(axis=1),
+        peak_charge=np.maximum(-(terminal.min(axis=1) if least is None else least), 0.0),
         violation_steps=counts,
         worst=worst,
         traces=trace_data,

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from evcalc.physics import battery, ocv
-from evcalc.physics._array import Array
+from evcalc.physics._array import Array, some
 
 __all__ = ["ChargeLimit", "Charged", "Taken", "cap_at_full"]
 
@@ -68,6 +68,8 @@ class ChargeLimit(NamedTuple):
     capacity: Array
     room: Array
     """Charge from the start to full. [C]"""
+    empty: Array
+    """The pack's open-circuit voltage at the cells' cut-off (state of charge 0). [V]"""
     table: Array
     cell: NDArray[np.intp]
     series: Array
@@ -103,7 +105,7 @@ class ChargeLimit(NamedTuple):
             torque[step] *= scale
         # a full pack takes no charge: what regeneration would feed beyond full goes to the
         # friction brakes (a pack that starts full and meets a descent or a braking first)
-        refusing = bool((np.min(drawn, axis=1) < -self.room).any())
+        refusing = some(drawn.min(axis=1) < -self.room)
         if refusing:
             refused = battery.refused_charge(drawn, self.room[:, None])
             # a full pack's cells take no charge at all: no charge-current limit applies there
@@ -130,20 +132,22 @@ class ChargeLimit(NamedTuple):
         have: that of the state of charge the cycle's discharging alone would leave
         (regeneration, capped or refused at full, only raises it). [-, V]"""
         # first at the cells' cut-off (SOC 0: no voltage is lower), then at that state of charge
-        low = battery.pack_voltage(self.table[self.cell, 0], self.series)
+        low = self.empty
         rows = np.arange(len(fed)) if every else np.flatnonzero(fed < self._limit(low))
         if rows.size:
-            discharged = np.maximum(current[rows], 0.0) @ self.dt
-            soc = battery.state_of_charge(self.soc_start[rows], discharged, self.capacity[rows])
+            # every design (one alone, as a sized design is checked): no gathers
+            pick = slice(None) if rows.size == len(fed) else rows
+            discharged = np.maximum(current[pick], 0.0) @ self.dt
+            soc = battery.state_of_charge(self.soc_start[pick], discharged, self.capacity[pick])
             low = battery.pack_voltage(
-                ocv.ocv_from_grid(soc, self.table, self.cell[rows]), self.series[rows]
+                ocv.ocv_from_grid(soc, self.table, self.cell[pick]), self.series[pick]
             )
             if not every:
-                keep = fed[rows] < self._limit(low, rows)
+                keep = fed[pick] < self._limit(low, pick)
                 rows, low = rows[keep], low[keep]
         return rows, low[: len(rows)]
 
-    def _limit(self, voltage: Array, rows: NDArray[np.intp] | None = None) -> Array:
+    def _limit(self, voltage: Array, rows: NDArray[np.intp] | slice | None = None) -> Array:
         """The electrical power the motors of ``rows`` (all: None) may feed back at an
         open-circuit voltage, one a row: what the pack takes at its charge current less the
         auxiliaries' share (negative). [W]"""
@@ -180,7 +184,7 @@ class ChargeLimit(NamedTuple):
         # a pack the check finds full refuses charge: the reflection at full takes each
         # row's whole trace (capping only draws more charge: it cannot fill a pack that was
         # not full)
-        full = bool((np.min(drawn, axis=1) < -room[:, 0]).any())
+        full = some(drawn.min(axis=1) < -room[:, 0])
         judged = fed < self._limit(lowest, rows)[:, None]
         r, i = np.nonzero(judged)
         read = self._settle(rows, r, i, fed, current, drawn, full)

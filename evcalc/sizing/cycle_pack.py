@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from evcalc.catalogue.arrays import CellArrays
 from evcalc.physics import battery, cycle, ocv
-from evcalc.physics._array import Array
+from evcalc.physics._array import Array, some
 from evcalc.sizing.batch_inputs import PackBatch
 from evcalc.sizing.cycle_charge import ChargeLimit
 
@@ -75,8 +75,14 @@ def run_pack(
     n_par = packs.parallel[:, None]
     resistance = battery.pack_resistance(cells.resistance[c], packs.series, packs.parallel)
     resistance = resistance[:, None]
-    v_start = battery.pack_voltage(ocv.ocv_from_grid(packs.soc_start, cells.ocv, c), packs.series)
-    v_start = v_start[:, None]
+    low = packs.soc_low
+    at = low if packs.soc_power is None else packs.soc_power
+    # the pack's open-circuit voltage where the cycle starts, where its limits are judged
+    # (step 6) and at the cells' cut-off (state of charge 0: no voltage is lower), one gather
+    points = np.empty((n_d, 3))
+    points[:, 0], points[:, 1], points[:, 2] = packs.soc_start, at, 0.0
+    volts = battery.pack_voltage(ocv.ocv_from_grid(points, cells.ocv, c), packs.series[:, None])
+    v_start, v_low = volts[:, :1], volts[:, 1:2]
     terminal = electrical + aux
     terminal_energy = terminal @ dt
     violations: dict[str, NDArray[np.bool_]] = {}
@@ -94,7 +100,7 @@ def run_pack(
     v_oc = battery.pack_voltage(ocv.ocv_from_grid(soc_mid, cells.ocv, c), packs.series)
     v_oc = v_oc[:, None]
     current = battery.pack_current(terminal, v_oc, resistance, saturate=True)
-    drawn = np.cumsum(current * dt, axis=1)
+    drawn = (current * dt).cumsum(axis=1)
     room = (1.0 - soc_start) * capacity
     # the cells' charge limit at each step's own open-circuit voltage caps regeneration:
     # the motors feed back what the cells take at their charge current and what the
@@ -109,16 +115,17 @@ def run_pack(
         soc_start,
         capacity,
         room,
+        volts[:, 2],
         cells.ocv,
         c,
         packs.series,
         packs.parallel,
     )
-    least: Array | None = np.min(terminal, axis=1)  # the most fed back, while nothing is capped
+    least: Array | None = terminal.min(axis=1)  # the most fed back, while nothing is capped
     assert least is not None
     took = charge.taken(least, electrical, shaft, torque, current, drawn, keep)
     electrical, shaft, torque, current, drawn, capped, asked, refusing = took
-    changed = bool(refusing or capped.any())
+    changed = refusing or some(capped)
     if changed:
         least = None
         terminal = electrical + aux
@@ -131,17 +138,16 @@ def run_pack(
     )
     # the energy from the cells: the charge drawn at the open-circuit voltage
     battery_energy = v_oc[:, 0] * (current @ dt)
-    low = packs.soc_low
-    lowest = battery.state_of_charge(soc_start, np.max(drawn, axis=1), capacity)
+    lowest = battery.state_of_charge(soc_start, drawn.max(axis=1), capacity)
     soc: Array | None = None
     # a pack that starts below its usable floor is one verdict, at the first step
     # ("soc_start"), not a cycle that empties it: more strings do not raise the start
     below = soc_start < low - 1e-9
-    if below.any():
+    if some(below):
         violations["soc_start"] = np.zeros(shape, dtype=bool)
         violations["soc_start"][below, 0] = True
         worst["soc_start"] = np.where(below, soc_start, 0.0)
-    if keep or (lowest < low - 1e-9).any():
+    if keep or some(lowest < low - 1e-9):
         soc = battery.state_of_charge(soc_start[:, None], drawn, capacity[:, None])
         violations["soc"] = (soc < low[:, None] - 1e-9) & ~below[:, None]
         worst["soc"] = extreme(violations["soc"], soc, largest=False)
@@ -150,27 +156,26 @@ def run_pack(
     #    above it): the current a power needs rises with the power (up to the most the
     #    pack gives), so each current limit is a limit on the terminal power, and no
     #    square root is taken where nothing breaks
-    at = low if packs.soc_power is None else packs.soc_power
-    v_low = battery.pack_voltage(ocv.ocv_from_grid(at, cells.ocv, c), packs.series)
-    v_low = v_low[:, None]
     continuous = cells.max_discharge_current[c][:, None]
     pulse = cells.pulse_discharge_current[c][:, None]
     # the continuous and the pulse limit, both in one call, with a relative slack of 1e-9
-    limits = battery.pack_current_of_cells(np.stack((continuous, pulse)), n_par)
+    both = np.empty((2, n_d, 1))
+    both[0], both[1] = continuous, pulse
+    limits = battery.pack_current_of_cells(both, n_par)
     powers = battery.power_at_current(limits * (1.0 + 1e-9), v_low, resistance)
     above = terminal > powers[0]
     current_over = terminal > powers[1]
     floor = packs.voltage_limit[:, None] * (1.0 - 1e-9)
     voltage_under = terminal > battery.power_at_terminal_voltage(floor, v_low, resistance)
     too_long = np.zeros(shape, dtype=bool)
-    rows_above = np.flatnonzero(above.any(axis=1)) if above.any() else ()
+    rows_above = np.flatnonzero(above.any(axis=1)) if some(above) else ()
     if len(rows_above):
         held = cycle.run_time(above[rows_above], dt)
         too_long[rows_above] = held > cells.pulse_duration[c[rows_above]][:, None] + 1e-9
         current_over = current_over | too_long
     violations["cell_current"] = current_over
     violations["terminal_voltage"] = voltage_under
-    if keep or current_over.any() or voltage_under.any():
+    if keep or some(current_over) or some(voltage_under):
         i_low = battery.pack_current(terminal, v_low, resistance, saturate=True)
         cell_low = battery.cell_current(i_low, n_par)
         v_terminal_low = battery.terminal_voltage(v_low, resistance, i_low)
@@ -211,7 +216,7 @@ def run_pack(
 def extreme(mask: NDArray[np.bool_], values: Array, *, largest: bool) -> Array:
     """The largest (or smallest) value where ``mask`` holds, per design; 0 where it never
     does."""
-    if not mask.any():
+    if not some(mask):
         return np.zeros(mask.shape[0])
     if largest:
         return np.asarray(np.max(np.where(mask, values, -np.inf), axis=1), dtype=np.float64)
