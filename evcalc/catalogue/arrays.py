@@ -119,7 +119,8 @@ class MotorArrays(NamedTuple):
             Vectors of shape (designs,); NaN for a design whose motor publishes a table or a
             map and has no fixed efficiency.
         """
-        if np.isnan(fixed).all():  # the catalogue's own figures: computed once, gathered
+        if not np.count_nonzero(fixed == fixed):  # all NaN (never equal to itself): the
+            # catalogue's own figures, computed once, gathered
             return losses.LossCoefficients(*self.rated_loss_law[rows].T)
         eta = np.where(np.isnan(fixed), self.rated_efficiency[rows], fixed)
         return _loss_law(self, rows, eta)

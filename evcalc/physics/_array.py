@@ -26,3 +26,12 @@ def some(mask: NDArray[np.bool_]) -> bool:
     numpy wraps that method in (the batch check asks it of a chunk's masks many times a
     design; ``numpy.count_nonzero`` is one C call)."""
     return bool(np.count_nonzero(mask))
+
+
+def figure(x: ArrayLike) -> Array | float:
+    """``x`` as :func:`f64` gives it, but a Python float stays a float: a product of two
+    per-vehicle figures (mass times gravity) is then one float multiplication, not one on
+    0-d arrays (about twenty times dearer), with the same result."""
+    if type(x) is float:
+        return x
+    return f64(x)

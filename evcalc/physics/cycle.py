@@ -160,13 +160,13 @@ def uniform_lookup(
     (:func:`uniform_slopes`), not at every reading, and the caller folds the scale from its
     variable to grid steps into a per-design factor (one multiplication of the trace).
     """
-    values = np.asarray(table, dtype=np.float64)
+    values = f64(table)
     n = values.shape[-1]
-    p = np.minimum(position, n - 1)
-    j = p.astype(np.intp)
-    index = j + (np.asarray(row, dtype=np.intp) * n)[:, None]
-    rise = np.asarray(slopes, dtype=np.float64).ravel().take(index)
-    return f64(values.ravel().take(index) + (p - j) * rise)
+    # the whole and fractional grid steps in one ufunc (exact: p >= 0); take() reads a
+    # table's elements in order, as a flat array
+    s, whole = np.modf(np.minimum(position, n - 1))
+    index = whole.astype(np.intp) + (np.asarray(row, dtype=np.intp) * n)[:, None]
+    return f64(values.take(index) + s * f64(slopes).take(index))
 
 
 def uniform_bilinear(table: ArrayLike, row: ArrayLike, x: ArrayLike, y: ArrayLike) -> Array:

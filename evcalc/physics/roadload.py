@@ -29,7 +29,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from evcalc.physics._array import Array, f64
+from evcalc.physics._array import Array, f64, figure
 from evcalc.units import STANDARD_GRAVITY
 
 DEFAULT_ROTATING_MASS_FACTOR = 1.03
@@ -163,7 +163,7 @@ def rolling_force(
     a batch of vehicles (a column) over a speed trace (a row) costs one product of the two.
     """
     cos = np.cos(f64(angle)) if cos_angle is None else f64(cos_angle)
-    weight = f64(mass) * f64(gravity) * f64(f0)
+    weight = figure(mass) * figure(gravity) * figure(f0)
     if reference_speed is None or _constant_rolling(reference_speed):
         return f64(weight * cos)
     return f64(weight * (cos * rolling_speed_factor(speed, reference_speed)))
@@ -224,7 +224,7 @@ def grade_force(
     F_g = m g sin(theta) (lecture [1], "Power requirements"; paper [2] eq. 2).
     """
     sin = np.sin(f64(angle)) if sin_angle is None else f64(sin_angle)
-    return f64(f64(mass) * f64(gravity) * sin)
+    return f64(figure(mass) * figure(gravity) * sin)
 
 
 def inertia_force(effective_mass: ArrayLike, acceleration: ArrayLike) -> Array:

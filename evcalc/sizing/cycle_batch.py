@@ -357,7 +357,7 @@ def _check_chunk(
     #    (or to the spec's fixed one), per-design coefficients gathered once; an entry's
     #    published table (power-fraction grid) or map ((speed, torque) grid) where it has one
     coef = motors.loss_coefficients(k, d.motor_efficiency)
-    closed = ~np.isnan(coef.constant)
+    closed = np.equal(coef.constant, coef.constant)  # NaN (a table or a map) never equals itself
     moving = st.moving
     if np.count_nonzero(closed) == n_d:
         shared = losses.LossCoefficients(*(_per(np.asarray(c)) for c in coef))
@@ -419,11 +419,11 @@ def _check_chunk(
     least: Array | None = None  # the lowest terminal power of each design, where known
     terminal_energy = terminal @ dt
     battery_energy: Array | float = terminal_energy
-    soc_end = np.full(n_d, np.nan)
+    soc_end = _flat(np.nan, n_d)
     traced: dict[str, Array] = {}
     if packs is not None and cells is not None:
         # 5-6. the pack along the cycle, every limit of it judged (evcalc.sizing.cycle_pack)
-        pr = run_pack(dt, duration, electrical, shaft, torque, aux, packs, cells, keep)
+        pr = run_pack(dt, duration, electrical, shaft, torque, aux, packs, cells, keep, terminal)
         electrical, shaft, torque, least = pr.electrical, pr.shaft, pr.torque, pr.least
         if pr.changed:
             terminal = electrical + aux

@@ -68,8 +68,6 @@ class ChargeLimit(NamedTuple):
     capacity: Array
     room: Array
     """Charge from the start to full. [C]"""
-    empty: Array
-    """The pack's open-circuit voltage at the cells' cut-off (state of charge 0). [V]"""
     table: Array
     cell: NDArray[np.intp]
     series: Array
@@ -131,23 +129,15 @@ class ChargeLimit(NamedTuple):
         power, ``fed``), and for each the lowest open-circuit voltage any of its steps can
         have: that of the state of charge the cycle's discharging alone would leave
         (regeneration, capped or refused at full, only raises it). [-, V]"""
-        # first at the cells' cut-off (SOC 0: no voltage is lower), then at that state of charge
-        low = self.empty
-        rows = np.arange(len(fed)) if every else np.flatnonzero(fed < self._limit(low))
-        if rows.size:
-            # every design (one alone, as a sized design is checked): no gathers
-            pick = slice(None) if rows.size == len(fed) else rows
-            discharged = np.maximum(current[pick], 0.0) @ self.dt
-            soc = battery.state_of_charge(self.soc_start[pick], discharged, self.capacity[pick])
-            low = battery.pack_voltage(
-                ocv.ocv_from_grid(soc, self.table, self.cell[pick]), self.series[pick]
-            )
-            if not every:
-                keep = fed[pick] < self._limit(low, pick)
-                rows, low = rows[keep], low[keep]
-        return rows, low[: len(rows)]
+        discharged = np.maximum(current, 0.0) @ self.dt
+        soc = battery.state_of_charge(self.soc_start, discharged, self.capacity)
+        low = battery.pack_voltage(ocv.ocv_from_grid(soc, self.table, self.cell), self.series)
+        if every:
+            return np.arange(len(fed)), low
+        rows = np.flatnonzero(fed < self._limit(low))
+        return rows, low[rows]
 
-    def _limit(self, voltage: Array, rows: NDArray[np.intp] | slice | None = None) -> Array:
+    def _limit(self, voltage: Array, rows: NDArray[np.intp] | None = None) -> Array:
         """The electrical power the motors of ``rows`` (all: None) may feed back at an
         open-circuit voltage, one a row: what the pack takes at its charge current less the
         auxiliaries' share (negative). [W]"""

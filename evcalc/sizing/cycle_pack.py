@@ -65,10 +65,12 @@ def run_pack(
     packs: PackBatch,
     cells: CellArrays,
     keep: bool,
+    terminal: Array | None = None,
 ) -> PackRun:
     """The pack of each design along the steps, from the motors' ``electrical`` power and
     the auxiliaries' ``aux`` (a column or one for all); ``shaft`` and ``torque`` are scaled
-    where regeneration is capped. With ``keep``, the step-by-step values."""
+    where regeneration is capped. With ``keep``, the step-by-step values. ``terminal``:
+    ``electrical + aux`` where the caller has it already."""
     n_d = len(packs.cell)
     shape = (n_d, len(dt))
     c = packs.cell
@@ -77,13 +79,14 @@ def run_pack(
     resistance = resistance[:, None]
     low = packs.soc_low
     at = low if packs.soc_power is None else packs.soc_power
-    # the pack's open-circuit voltage where the cycle starts, where its limits are judged
-    # (step 6) and at the cells' cut-off (state of charge 0: no voltage is lower), one gather
-    points = np.empty((n_d, 3))
-    points[:, 0], points[:, 1], points[:, 2] = packs.soc_start, at, 0.0
+    # the pack's open-circuit voltage where the cycle starts and where its limits are judged
+    # (step 6), one gather
+    points = np.empty((n_d, 2))
+    points[:, 0], points[:, 1] = packs.soc_start, at
     volts = battery.pack_voltage(ocv.ocv_from_grid(points, cells.ocv, c), packs.series[:, None])
     v_start, v_low = volts[:, :1], volts[:, 1:2]
-    terminal = electrical + aux
+    if terminal is None:
+        terminal = electrical + aux
     terminal_energy = terminal @ dt
     violations: dict[str, NDArray[np.bool_]] = {}
     worst: dict[str, Array] = {}
@@ -115,7 +118,6 @@ def run_pack(
         soc_start,
         capacity,
         room,
-        volts[:, 2],
         cells.ocv,
         c,
         packs.series,
