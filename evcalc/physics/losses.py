@@ -55,6 +55,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from evcalc.physics._array import f64 as _f
+from evcalc.physics._array import figure
 
 FloatArray = NDArray[np.float64]
 
@@ -349,7 +350,7 @@ def drive_loss(
     corner = c.corner_speed
     if not (isinstance(corner, float) and math.isinf(corner)):  # else no field weakening
         # the corner speed is a base speed times kappa >= 1: never 0, 1 / inf = 0
-        phi = np.maximum(w * (1.0 / _f(corner)), 1.0)
+        phi = np.maximum(w * (1.0 / figure(corner)), 1.0)
         copper = c.copper * (phi * phi)
     return _f(t * (c.current + t * copper) + w * (c.speed + w * c.speed_squared) + c.constant * on)
 

@@ -165,16 +165,23 @@ def run_pack(
     both[0], both[1] = continuous, pulse
     limits = battery.pack_current_of_cells(both, n_par)
     powers = battery.power_at_current(limits * (1.0 + 1e-9), v_low, resistance)
-    above = terminal > powers[0]
-    current_over = terminal > powers[1]
     floor = packs.voltage_limit[:, None] * (1.0 - 1e-9)
-    voltage_under = terminal > battery.power_at_terminal_voltage(floor, v_low, resistance)
+    sag = battery.power_at_terminal_voltage(floor, v_low, resistance)
     too_long = np.zeros(shape, dtype=bool)
-    rows_above = np.flatnonzero(above.any(axis=1)) if some(above) else ()
-    if len(rows_above):
-        held = cycle.run_time(above[rows_above], dt)
-        too_long[rows_above] = held > cells.pulse_duration[c[rows_above]][:, None] + 1e-9
-        current_over = current_over | too_long
+    # a design whose highest terminal power is within all three breaks none at any step:
+    # its steps need no comparing
+    peak = terminal.max(axis=1, keepdims=True)
+    if keep or some(peak > np.minimum(np.minimum(powers[0], powers[1]), sag)):
+        above = terminal > powers[0]
+        current_over = terminal > powers[1]
+        voltage_under = terminal > sag
+        rows_above = np.flatnonzero(above.any(axis=1)) if some(above) else ()
+        if len(rows_above):
+            held = cycle.run_time(above[rows_above], dt)
+            too_long[rows_above] = held > cells.pulse_duration[c[rows_above]][:, None] + 1e-9
+            current_over = current_over | too_long
+    else:
+        current_over, voltage_under = np.zeros(shape, dtype=bool), np.zeros(shape, dtype=bool)
     violations["cell_current"] = current_over
     violations["terminal_voltage"] = voltage_under
     if keep or some(current_over) or some(voltage_under):
