@@ -264,7 +264,7 @@ def pack_current(
     if saturate:
         current = 2.0 * p / (v + np.sqrt(np.maximum(discriminant, 0.0)))
         beyond = discriminant < 0.0
-        if beyond.any():  # rare: the matched-load current only where it is needed
+        if np.count_nonzero(beyond):  # rare: the matched-load current only where it is needed
             current = np.where(beyond, matched_load_current(v, r), current)
         return _f(current)
     # at the maximum-power point itself rounding may leave a tiny negative: that is zero

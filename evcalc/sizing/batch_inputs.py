@@ -84,7 +84,7 @@ def inertia_mass(d: DesignBatch, motors: MotorArrays) -> Array:
     """Each design's mass for the inertia force, with its motors' rotors where the catalogue
     gives them (:func:`evcalc.physics.roadload.effective_mass`). [kg]"""
     inertia = motors.rotor_inertia[d.motor]
-    if not inertia.any():
+    if not np.count_nonzero(inertia):
         return d.effective_mass
     return roadload.effective_mass(
         d.effective_mass,

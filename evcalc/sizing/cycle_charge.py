@@ -134,7 +134,7 @@ class ChargeLimit(NamedTuple):
         low = battery.pack_voltage(ocv.ocv_from_grid(soc, self.table, self.cell), self.series)
         if every:
             return np.arange(len(fed)), low
-        rows = np.flatnonzero(fed < self._limit(low))
+        rows = (fed < self._limit(low)).nonzero()[0]
         return rows, low[rows]
 
     def _limit(self, voltage: Array, rows: NDArray[np.intp] | None = None) -> Array:
