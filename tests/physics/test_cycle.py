@@ -32,6 +32,12 @@ def test_steps_by_hand() -> None:
     assert st_.vdt == pytest.approx([10.0, 30.0])
 
 
+def test_a_step_with_both_ends_at_rest_is_not_moving() -> None:
+    # at rest, setting off, stopping, at rest: only the two steps between moving points move
+    st_ = steps([0.0, 1.0, 2.0, 3.0, 4.0], [0.0, 0.0, 3.0, 0.0, 0.0])
+    assert st_.moving.tolist() == [False, True, True, False]
+
+
 def test_slopes_are_the_rises_and_zero_at_the_end() -> None:
     table = np.array([[0.0, 1.0, 4.0], [2.0, 2.0, 1.0]])
     assert uniform_slopes(table) == pytest.approx(np.array([[1.0, 3.0, 0.0], [0.0, -1.0, 0.0]]))

@@ -928,3 +928,36 @@ def test_a_motor_behind_a_freewheel_loses_nothing_while_the_vehicle_brakes() -> 
     assert np.all(decoupled.traces.electrical_power[0][braking] == 0.0)
     assert np.all(coupled.traces.electrical_power[0][braking & moving] > 0.0)
     assert coupled.motor_loss[0] > decoupled.motor_loss[0]
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    parallel=st.lists(st.integers(1, 48), min_size=1, max_size=6),
+    soc_low=st.floats(0.02, 0.6),
+    soc_start=st.floats(0.1, 1.0),
+    floor=st.floats(150.0, 390.0),
+)
+def test_the_cheap_tests_first_hide_no_violation(
+    parallel: list[int], soc_low: float, soc_start: float, floor: float
+) -> None:
+    # Without traces the check skips the step-by-step comparisons a design's highest terminal
+    # power (the pack's current and voltage limits) or its most fed-back power (the charge
+    # limit) shows it cannot fail; with traces every step is compared. Packs of 1 to 48
+    # strings, started anywhere down to 10 %, judged down to 2-60 % against controller floors
+    # of 150-390 V, pass and fail every limit; a wrong shortcut would count fewer steps.
+    t, v = city_trace()
+    n = len(parallel)
+    p = PackBatch(
+        cell=np.zeros(n, dtype=np.intp),
+        series=np.full(n, 96.0),
+        parallel=np.array(parallel, dtype=float),
+        voltage_limit=np.full(n, floor),
+        soc_start=np.full(n, soc_start),
+        soc_low=np.full(n, min(soc_low, soc_start)),
+    )
+    args = (steps(t, v), designs(n), motor_arrays([MOTOR]), p, cell_arrays([CELL]))
+    quick, full = check_batch(*args), check_batch(*args, traces=True)
+    for kind in ("cell_current", "terminal_voltage", "charge_current", "soc", "soc_start"):
+        np.testing.assert_array_equal(quick.violation_steps[kind], full.violation_steps[kind])
+        np.testing.assert_allclose(quick.worst[kind], full.worst[kind], rtol=1e-12)
+    np.testing.assert_allclose(quick.battery, full.battery, rtol=1e-12)
