@@ -119,8 +119,9 @@ class MotorArrays(NamedTuple):
             Vectors of shape (designs,); NaN for a design whose motor publishes a table or a
             map and has no fixed efficiency.
         """
-        if not np.count_nonzero(fixed == fixed):  # all NaN (never equal to itself): the
-            # catalogue's own figures, computed once, gathered
+        # no design fixes its efficiency (all NaN, which never equals itself): the catalogue's
+        # own figures, computed once, gathered
+        if not np.count_nonzero(fixed == fixed):
             return losses.LossCoefficients(*self.rated_loss_law[rows].T)
         eta = np.where(np.isnan(fixed), self.rated_efficiency[rows], fixed)
         return _loss_law(self, rows, eta)
