@@ -65,6 +65,8 @@ class Steps(NamedTuple):
     """Sum of mean speed x duration. [m]"""
     vdt: Array
     """Mean speed x duration of each step: a force times it is the step's work. [m]"""
+    moving: NDArray[np.bool_]
+    """Where the mean speed is above 0: a step with both ends at rest is not. [-]"""
 
 
 def steps(time: ArrayLike, speed: ArrayLike, grade: ArrayLike | None = None) -> Steps:
@@ -103,6 +105,7 @@ def steps(time: ArrayLike, speed: ArrayLike, grade: ArrayLike | None = None) -> 
         duration=float(dt.sum()),
         distance=float(vdt.sum()),
         vdt=vdt,
+        moving=mean > 0.0,
     )
 
 
@@ -157,13 +160,13 @@ def uniform_lookup(
     (:func:`uniform_slopes`), not at every reading, and the caller folds the scale from its
     variable to grid steps into a per-design factor (one multiplication of the trace).
     """
-    values = np.asarray(table, dtype=np.float64)
+    values = f64(table)
     n = values.shape[-1]
-    p = np.minimum(position, n - 1)
-    j = p.astype(np.intp)
-    index = j + (np.asarray(row, dtype=np.intp) * n)[:, None]
-    rise = np.asarray(slopes, dtype=np.float64).ravel().take(index)
-    return f64(values.ravel().take(index) + (p - j) * rise)
+    # the whole and fractional grid steps in one ufunc (exact: p >= 0); take() reads a
+    # table's elements in order, as a flat array
+    s, whole = np.modf(np.minimum(position, n - 1))
+    index = whole.astype(np.intp) + (np.asarray(row, dtype=np.intp) * n)[:, None]
+    return f64(values.take(index) + s * f64(slopes).take(index))
 
 
 def uniform_bilinear(table: ArrayLike, row: ArrayLike, x: ArrayLike, y: ArrayLike) -> Array:

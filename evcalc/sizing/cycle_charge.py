@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from evcalc.physics import battery, ocv
-from evcalc.physics._array import Array
+from evcalc.physics._array import Array, some
 
 __all__ = ["ChargeLimit", "Charged", "Taken", "cap_at_full"]
 
@@ -103,7 +103,7 @@ class ChargeLimit(NamedTuple):
             torque[step] *= scale
         # a full pack takes no charge: what regeneration would feed beyond full goes to the
         # friction brakes (a pack that starts full and meets a descent or a braking first)
-        refusing = bool((np.min(drawn, axis=1) < -self.room).any())
+        refusing = some(drawn.min(axis=1) < -self.room)
         if refusing:
             refused = battery.refused_charge(drawn, self.room[:, None])
             # a full pack's cells take no charge at all: no charge-current limit applies there
@@ -129,19 +129,13 @@ class ChargeLimit(NamedTuple):
         power, ``fed``), and for each the lowest open-circuit voltage any of its steps can
         have: that of the state of charge the cycle's discharging alone would leave
         (regeneration, capped or refused at full, only raises it). [-, V]"""
-        # first at the cells' cut-off (SOC 0: no voltage is lower), then at that state of charge
-        low = battery.pack_voltage(self.table[self.cell, 0], self.series)
-        rows = np.arange(len(fed)) if every else np.flatnonzero(fed < self._limit(low))
-        if rows.size:
-            discharged = np.maximum(current[rows], 0.0) @ self.dt
-            soc = battery.state_of_charge(self.soc_start[rows], discharged, self.capacity[rows])
-            low = battery.pack_voltage(
-                ocv.ocv_from_grid(soc, self.table, self.cell[rows]), self.series[rows]
-            )
-            if not every:
-                keep = fed[rows] < self._limit(low, rows)
-                rows, low = rows[keep], low[keep]
-        return rows, low[: len(rows)]
+        discharged = np.maximum(current, 0.0) @ self.dt
+        soc = battery.state_of_charge(self.soc_start, discharged, self.capacity)
+        low = battery.pack_voltage(ocv.ocv_from_grid(soc, self.table, self.cell), self.series)
+        if every:
+            return np.arange(len(fed)), low
+        rows = (fed < self._limit(low)).nonzero()[0]
+        return rows, low[rows]
 
     def _limit(self, voltage: Array, rows: NDArray[np.intp] | None = None) -> Array:
         """The electrical power the motors of ``rows`` (all: None) may feed back at an
@@ -180,7 +174,7 @@ class ChargeLimit(NamedTuple):
         # a pack the check finds full refuses charge: the reflection at full takes each
         # row's whole trace (capping only draws more charge: it cannot fill a pack that was
         # not full)
-        full = bool((np.min(drawn, axis=1) < -room[:, 0]).any())
+        full = some(drawn.min(axis=1) < -room[:, 0])
         judged = fed < self._limit(lowest, rows)[:, None]
         r, i = np.nonzero(judged)
         read = self._settle(rows, r, i, fed, current, drawn, full)
