@@ -219,6 +219,11 @@ def parse_quantity(value: object, kind: str) -> float:
     return number * factor
 
 
+def is_unit(unit: str) -> bool:
+    """Whether ``unit`` is a unit of any kind evcalc reads ("kg", "km/h"; not "kgs")."""
+    return _kind_of(unit) is not None
+
+
 def unit_names(kind: str) -> list[str]:
     """The unit spellings accepted for a kind (for the JSON Schema and docs)."""
     return list(_UNITS[kind][2])
