@@ -186,3 +186,38 @@ def test_sentences_write_figures_as_the_tables_do() -> None:
     grade = Finding("stability.grade", 0.12, 0.118, {"limited_by": "traction (rear axle driven)"})
     assert "the required grade needs 12 % but traction" in grade.message
     assert "limits it to 11.8 % (margin 0.98)" in grade.message
+
+
+def test_runs_past_one_limit_are_one_reason_the_worst_with_their_count_and_span() -> None:
+    """A 20 kW motor on US06 read 45 "motor torque needed" reasons, a tall robot 8 tip-overs: a
+    design's reasons give each kind of run once, its worst (least margin), how many and their
+    span; the findings stay one per run, and other violations keep their own sentences."""
+
+    def run(start: float, end: float, need: float) -> Finding:
+        return Finding("cycle.motor-torque", need, 30.0, {"start": start, "end": end, "steps": 3})
+
+    runs = [run(10.0, 12.0, 60.0), run(40.0, 45.0, 120.0), run(300.0, 302.0, 90.0)]
+    short = Finding("cycle.range", 100e3, 200e3, {"cycle": "us06"})
+    reasons = messages([runs[0], short, runs[1], runs[2]])
+    assert len(reasons) == 2
+    # the worst run is the 120 N m one (margin 30 / 120), in the place of the first run
+    assert reasons[0] == f"{runs[1].message} (the worst of 3 stretches, from 10 s to 302 s)"
+    assert reasons[1] == short.message
+    assert messages(runs[:1]) == [runs[0].message]
+
+    def tip(direction: str, start: float) -> Finding:
+        facts = {"direction": direction, "edge": "", "lever": 0.3, "cg_height": 3.0}
+        facts |= {"turning": False, "start": start, "end": start + 1.0, "steps": 1}
+        return Finding("path.tip-over", 3.0, 0.98, facts)
+
+    # forward and backward tip-overs are two kinds: two reasons of two runs each
+    tips = [
+        tip("forward", 10.0),
+        tip("backward", 20.0),
+        tip("forward", 30.0),
+        tip("backward", 40.0),
+    ]
+    grouped = messages(tips)
+    assert len(grouped) == 2
+    assert grouped[0].endswith("(the worst of 2 stretches, from 10 s to 31 s)")
+    assert grouped[1].endswith("(the worst of 2 stretches, from 20 s to 41 s)")

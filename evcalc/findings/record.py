@@ -111,8 +111,40 @@ def violations(findings: Iterable[Finding]) -> list[Finding]:
 
 
 def messages(findings: Iterable[Finding]) -> list[str]:
-    """The sentences of the violations among ``findings`` (a design's ``reasons``)."""
-    return [f.message for f in violations(findings)]
+    """The sentences of the violations among ``findings`` (a design's ``reasons``): runs of
+    steps past the same limit (a cycle's or a path's, :func:`_run_kind`) as one sentence, the
+    worst run's (the least margin), with how many there are and their span; the findings
+    themselves stay one per run."""
+    groups: dict[object, list[Finding]] = {}
+    for f in violations(findings):
+        groups.setdefault(_run_kind(f) or id(f), []).append(f)
+    return [_grouped(group) for group in groups.values()]
+
+
+_SPAN = ("start", "end", "steps")
+
+
+def _run_kind(f: Finding) -> tuple[object, ...] | None:
+    """What runs of steps share to be one kind of violation: the code, the key and the facts
+    that name rather than measure (a direction, a side); None for a finding not of a run."""
+    if "start" not in f.facts or "end" not in f.facts:
+        return None
+    named = tuple(
+        sorted((k, v) for k, v in f.facts.items() if k not in _SPAN and isinstance(v, str | bool))
+    )
+    return (f.code, f.key, named)
+
+
+def _grouped(group: list[Finding]) -> str:
+    if len(group) == 1:
+        return group[0].message
+    margins = [math.inf if f.margin is None else f.margin for f in group]
+    worst = group[margins.index(min(margins))]
+    start = min(float(f.facts["start"]) for f in group)
+    end = max(float(f.facts["end"]) for f in group)
+    return (
+        f"{worst.message} (the worst of {len(group)} stretches, from {start:.0f} s to {end:.0f} s)"
+    )
 
 
 def writes(

@@ -91,10 +91,21 @@ def test_a_fixed_pack_past_the_cells_current_on_the_path_is_infeasible(tmp_path:
     by_hand = (v - math.sqrt(v * v - 4 * r * p)) / (2 * r) / 2
     assert max(run["value"] for run in runs) == pytest.approx(by_hand, rel=1e-3)
     assert energy["peak_cell_current_a"] == pytest.approx(by_hand, rel=1e-3)
-    # each run's sentence names when it happens
+    # each run's sentence names when it happens; the reasons give the worst run's once, with
+    # how many there are
     for run in runs:
         assert f"{run['facts']['end']:.0f} s" in run["message"]
-        assert run["message"] in data["reasons"]
+    worst = min(runs, key=lambda run: 20.0 / run["value"])
+    said = [r for r in data["reasons"] if r.startswith(worst["message"])]
+    assert (
+        said
+        == [
+            f"{worst['message']} (the worst of {len(runs)} stretches, from "
+            f"{min(r['facts']['start'] for r in runs):.0f} s to "
+            f"{max(r['facts']['end'] for r in runs):.0f} s)"
+        ]
+        or len(runs) == 1
+    )
 
 
 def test_with_parallel_auto_the_path_check_adds_the_strings_it_needs(tmp_path: Path) -> None:
