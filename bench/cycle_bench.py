@@ -219,7 +219,8 @@ def sweep_memory(n: int) -> dict[str, float]:
             f"battery.series={series - 9}:{series}:1",
             f"battery.parallel=20:{19 + parallel}:1",
         ],
-        fixed,
+        # the keys not varied (a key is given once: set or varied)
+        [s for s in fixed if s[0] in ("requirements.cycle", "powertrain.motor", "battery.cell")],
     )
 
 

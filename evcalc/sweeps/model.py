@@ -22,6 +22,7 @@ table or array (``{from = 6, to = 10, steps = 5}``, ``["250 kg", "1000 lb"]``); 
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -130,20 +131,67 @@ VaryValues = Annotated[
 ]
 
 
-def flatten_vary(table: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-    """``[vary]`` with nested tables (``battery.cell = [...]`` in TOML) as dotted keys; a
-    range or filter table is a value, not a nesting."""
-    out: dict[str, Any] = {}
+def _is_form(value: object) -> bool:
+    """Whether a ``[vary]`` table is a value (a range or a filter), not a nesting of keys."""
+    return isinstance(value, dict) and (
+        not value or set(value) <= _RANGE_KEYS or set(value) <= _FILTER_KEYS
+    )
+
+
+def _part(key: str) -> str:
+    return f'"{key}"' if "." in key else key
+
+
+def flat_keys(
+    table: dict[str, Any], is_value: Any, prefix: str = "", spelt: str = ""
+) -> list[tuple[str, Any, str]]:
+    """A TOML table's leaves as (dotted key, value, the key as the file spells it): a table
+    nests keys unless ``is_value`` says it is a value; ``"battery.cell"`` and
+    ``battery.cell`` are the same dotted key, spelt apart."""
+    out: list[tuple[str, Any, str]] = []
     for key, value in table.items():
-        path = f"{prefix}{key}"
-        is_form = isinstance(value, dict) and (
-            not value or set(value) <= _RANGE_KEYS or set(value) <= _FILTER_KEYS
-        )
-        if isinstance(value, dict) and not is_form:
-            out.update(flatten_vary(value, f"{path}."))
+        path, shown = f"{prefix}{key}", f"{spelt}{_part(key)}"
+        if isinstance(value, dict) and not is_value(value):
+            out += flat_keys(value, is_value, f"{path}.", f"{shown}.")
         else:
-            out[path] = value
+            out.append((path, value, shown))
     return out
+
+
+def given_once(places: Sequence[tuple[str, str]], file: str | None = None) -> None:
+    """Each spec key of a sweep given once, in one place: the sweep file's ``[set]`` or
+    ``[vary]``, ``--set`` or ``--vary`` (``places``: each key with where it was given; a key
+    within another, ``requirements.acceleration.to`` within ``requirements.acceleration``,
+    is the same value given twice). A key given twice is an input error naming the key and
+    both places: neither overrides the other, as no reader can tell which one was meant."""
+    seen: list[tuple[str, str]] = []
+    for key, where in places:
+        for other, there in seen:
+            if key == other:
+                said = f"given twice, by {there} and by {where}"
+            elif key.startswith(f"{other}.") or other.startswith(f"{key}."):
+                inner, outer = (key, other) if len(key) > len(other) else (other, key)
+                said = f"given by {there} and by {where} (within {outer})"
+                key = inner
+            else:
+                continue
+            raise InputError(
+                f"{said}; expected each key once (in the sweep file's [set] or [vary], or by "
+                "--set or --vary: none of them overrides another)",
+                file=file,
+                key=key,
+                hint="drop one of them, or give all the values in one list or range",
+            )
+        seen.append((key, where))
+
+
+def flatten_vary(table: dict[str, Any], file: str | None = None) -> dict[str, Any]:
+    """``[vary]`` with nested tables (``battery.cell = [...]`` in TOML) as dotted keys; a
+    range or filter table is a value, not a nesting. A key spelt twice (``"battery.cell"``
+    and ``[vary.battery] cell``) is refused (:func:`given_once`)."""
+    leaves = flat_keys(table, _is_form)
+    given_once([(key, f"vary.{shown}") for key, _, shown in leaves], file)
+    return {key: value for key, value, _ in leaves}
 
 
 class SweepFile(_Model):
@@ -182,6 +230,8 @@ def load_sweep(path: Path) -> SweepFile:
 
 
 def parse_sweep(data: dict[str, Any], file: str) -> SweepFile:
+    if isinstance(data.get("vary"), dict):  # a key spelt twice is named with its file
+        data = {**data, "vary": flatten_vary(data["vary"], file)}
     try:
         return SweepFile.model_validate(data)
     except ValidationError as exc:

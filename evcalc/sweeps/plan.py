@@ -42,6 +42,8 @@ from evcalc.sweeps.model import (
     SweepFile,
     VaryValues,
     check_sample_option,
+    flat_keys,
+    given_once,
 )
 from evcalc.validation import BEYOND_WHOLE, read_toml
 
@@ -378,7 +380,8 @@ def build_plan(
     fix_sized: bool = False,
     catalogues: Sequence[Path] = (),
 ) -> Plan:
-    """The plan from a sweep file and/or a spec and command-line keys (these win)."""
+    """The plan from a sweep file and/or a spec and command-line keys, each key given once
+    (:func:`evcalc.sweeps.model.given_once`)."""
     from evcalc.catalogue.loader import load_catalogue
     from evcalc.pipeline import catalogue_files
 
@@ -398,8 +401,15 @@ def build_plan(
     base = read_toml(spec_path)
     base_spec = parse_spec(base, spec_file)
     name = (sweep.name if sweep is not None else "") or base_spec.name or spec_path.stem
-    overlay = [(k, v, f"set.{k}") for k, v in _flat_set(sweep.set if sweep else {})]
+    in_file = flat_keys(sweep.set if sweep else {}, _empty)
+    overlay = [(k, v, f"set.{k}") for k, v, _ in in_file]
     overlay += [(k, v, f"--set {k}") for k, v in settings]
+    given_once(
+        [(k, f"set.{shown} in {sweep_file}") for k, _, shown in in_file]
+        + [(k, f"vary.{k} in {sweep_file}") for k in (sweep.vary if sweep else {})]
+        + [(k, f'--set "{k}={_written(v)}"') for k, v in settings]
+        + [(k, f'--vary "{k}={_written(v)}"') for k, v in vary]
+    )
     for key, value, where in overlay:
         set_path(base, key, value, where)
         _validated(base, (), spec_file, where, key)
@@ -461,15 +471,33 @@ def _objective_chooses(varied: Sequence[_Varied], spec: Spec, fixed: dict[str, A
         )
 
 
-def _flat_set(table: dict[str, Any], prefix: str = "") -> list[tuple[str, Any]]:
-    """``[set]`` as (dotted key, value) pairs; a table sets the keys inside it."""
-    out: list[tuple[str, Any]] = []
-    for key, value in table.items():
-        if isinstance(value, dict) and value:
-            out += _flat_set(value, f"{prefix}{key}.")
-        else:
-            out.append((f"{prefix}{key}", value))
-    return out
+def _empty(value: Any) -> bool:
+    """A ``[set]`` table that is a value (an empty one) rather than keys within it."""
+    return not value
+
+
+def _written(value: Any) -> str:
+    """A ``--set`` or ``--vary`` value as the command line writes it (for messages)."""
+    if isinstance(value, Range):
+        if value.step is not None:
+            return f"{value.start}:{value.to}:{value.step}"
+        value = {"from": value.start, "to": value.to, "steps": value.steps}
+    if isinstance(value, CatalogueFilter):
+        value = value.model_dump(exclude_none=True, exclude={"all"}) or "all"
+    if isinstance(value, list):
+        return ",".join(v if isinstance(v, str) else _toml(v) for v in value)
+    return value if isinstance(value, str) else _toml(value)
+
+
+def _toml(value: Any) -> str:
+    """A value as TOML writes it inline."""
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k} = {_toml(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, list):
+        return "[" + ", ".join(map(_toml, value)) + "]"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return str(value).lower() if isinstance(value, bool) else repr(value)
 
 
 def _validated(

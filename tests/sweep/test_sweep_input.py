@@ -346,3 +346,77 @@ def test_an_objective_varied_where_nothing_is_chosen_is_refused(tmp_path: Path) 
     rows = read_rows(out)
     assert [r["powertrain.objective"] for r in rows] == ["energy", "power"]
     assert rows[0]["motor"] != rows[1]["motor"]  # the BMW i3's 125 kW, the Leaf's 110 kW
+
+
+@pytest.mark.parametrize(
+    ("options", "body", "places"),
+    [
+        # a user trial: the first range was dropped in silence (2 rows, exit 0)
+        (
+            [
+                "--vary",
+                "vehicle.payload=60 kg:120 kg:20 kg",
+                "--vary",
+                "vehicle.payload=0 kg:80 kg:20 kg",
+            ],
+            None,
+            [
+                '--vary "vehicle.payload=60 kg:120 kg:20 kg"',
+                '--vary "vehicle.payload=0 kg:80 kg:20 kg"',
+            ],
+        ),
+        (
+            ["--set", "vehicle.payload=70 kg", "--vary", "vehicle.payload=0 kg,100 kg"],
+            None,
+            ['--set "vehicle.payload=70 kg"', '--vary "vehicle.payload=0 kg,100 kg"'],
+        ),
+        # twice in one file: a quoted dotted key and the same key in a table
+        (
+            [],
+            '[vary]\n"vehicle.payload" = ["0 kg"]\n[vary.vehicle]\npayload = ["100 kg"]\n',
+            ['vary."vehicle.payload"', "vary.vehicle.payload"],
+        ),
+        (
+            [],
+            '[set]\n"vehicle.payload" = "0 kg"\n[vary]\n"vehicle.payload" = ["100 kg"]\n',
+            ['set."vehicle.payload"', "vary.vehicle.payload"],
+        ),
+        # the command line does not override the file: both are named
+        (
+            ["--vary", "vehicle.payload=0 kg,50 kg"],
+            '[vary]\n"vehicle.payload" = ["100 kg"]\n',
+            ["vary.vehicle.payload in", '--vary "vehicle.payload=0 kg,50 kg"'],
+        ),
+        (
+            ["--set", "vehicle.payload=10 kg"],
+            '[set]\nvehicle.payload = "20 kg"\n[vary]\n"battery.parallel" = [30]\n',
+            ["set.vehicle.payload in", '--set "vehicle.payload=10 kg"'],
+        ),
+    ],
+)
+def test_a_key_given_twice_is_refused_naming_both_places(
+    tmp_path: Path, fixed: Path, options: list[str], body: str | None, places: list[str]
+) -> None:
+    files = [str(fixed)] if body is None else [str(sweep_file(tmp_path, body))]
+    out = tmp_path / "r.csv"
+    code, _, err = invoke("sweep", *files, *options, "--workers", "1", "-o", str(out))
+    assert code == 2, err
+    assert "vehicle.payload: given twice, by " in err
+    assert all(place in err for place in places), err
+    assert "Traceback" not in err and not out.exists()
+
+
+def test_a_key_within_a_table_given_apart_is_refused(tmp_path: Path, fixed: Path) -> None:
+    code, _, err = invoke(
+        "sweep",
+        str(fixed),
+        "--set",
+        'requirements.acceleration={to = "100 km/h", time = "12 s"}',
+        "--vary",
+        "requirements.acceleration.time=10 s,12 s",
+        "-o",
+        str(tmp_path / "r.csv"),
+    )
+    assert code == 2, err
+    assert "requirements.acceleration.time: given by --set" in err
+    assert "(within requirements.acceleration)" in err
