@@ -412,8 +412,10 @@ def _finish(
         save_plot(plot_front(front, axes, plan.name), plot, kind)
     shown = front if objectives else None
     report = Report(
-        json=lambda: summary_json(outcome, path, shown),
-        lines=lambda: summary_text(outcome, path, plan.groups, shown, plan.keys, plot),
+        json=lambda: summary_json(outcome, path, shown, plan.held_pack),
+        lines=lambda: summary_text(
+            outcome, path, plan.groups, shown, plan.keys, plot, plan.held_pack
+        ),
     )
     text = renderer.render(report).text
     assert text is not None, "a sweep's summary is text in every format"

@@ -85,19 +85,29 @@ def summary_text(
     front: Front | None,
     keys: Sequence[str],
     plot: Path | None = None,
+    held_pack: float | None = None,
 ) -> str:
     """The text report of a sweep: the front's table (``front`` None: no objectives), the
-    summary, and where the plot went."""
+    summary, the pack the curb mass holds where the sweep took the base spec's, and where
+    the plot went."""
     text = "" if front is None else front_table(front, keys) + "\n"
     text += summary(outcome, output, groups)
+    if held_pack is not None:
+        text += (
+            f"the curb mass holds the base spec's pack, {held_pack:.4g} kg (battery.curb_pack_mass "
+            "for every row): a row with another pack carries the difference\n"
+        )
     if plot is not None:
         text += f"front drawn to {plot}\n"
     return printable_lines(text)  # ids, keys and file names from the user's input
 
 
-def summary_json(outcome: Outcome, output: Path, front: Front | None) -> str:
+def summary_json(
+    outcome: Outcome, output: Path, front: Front | None, held_pack: float | None = None
+) -> str:
     """The summary and the front (``front`` None: no objectives, null) as deterministic JSON
-    text, but for the seconds the sweep took."""
+    text, but for the seconds the sweep took; ``curb_pack_mass_kg`` the pack the curb mass
+    holds where the sweep took the base spec's (null: the spec states it, or none)."""
     from evcalc.report.jsontext import to_json
 
     data = {
@@ -106,6 +116,7 @@ def summary_json(outcome: Outcome, output: Path, front: Front | None) -> str:
         "batch": outcome.batch,
         "seconds": outcome.seconds,
         "output": str(output),
+        "curb_pack_mass_kg": held_pack,
         "front": None if front is None else front_json(front),
     }
     return to_json(data)

@@ -185,6 +185,35 @@ def given_once(places: Sequence[tuple[str, str]], file: str | None = None) -> No
         seen.append((key, where))
 
 
+def empty(value: Any) -> bool:
+    """A ``[set]`` table that is a value (an empty one) rather than keys within it."""
+    return not value
+
+
+def written(value: Any) -> str:
+    """A ``--set`` or ``--vary`` value as the command line writes it (for messages)."""
+    if isinstance(value, Range):
+        if value.step is not None:
+            return f"{value.start}:{value.to}:{value.step}"
+        value = {"from": value.start, "to": value.to, "steps": value.steps}
+    if isinstance(value, CatalogueFilter):
+        value = value.model_dump(exclude_none=True, exclude={"all"}) or "all"
+    if isinstance(value, list):
+        return ",".join(v if isinstance(v, str) else _toml(v) for v in value)
+    return value if isinstance(value, str) else _toml(value)
+
+
+def _toml(value: Any) -> str:
+    """A value as TOML writes it inline."""
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k} = {_toml(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, list):
+        return "[" + ", ".join(map(_toml, value)) + "]"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return str(value).lower() if isinstance(value, bool) else repr(value)
+
+
 def flatten_vary(table: dict[str, Any], file: str | None = None) -> dict[str, Any]:
     """``[vary]`` with nested tables (``battery.cell = [...]`` in TOML) as dotted keys; a
     range or filter table is a value, not a nesting. A key spelt twice (``"battery.cell"``

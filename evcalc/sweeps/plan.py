@@ -29,7 +29,7 @@ import re
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal, get_args
+from typing import TYPE_CHECKING, Any, Literal, get_args
 
 from pydantic import BaseModel
 
@@ -42,8 +42,10 @@ from evcalc.sweeps.model import (
     SweepFile,
     VaryValues,
     check_sample_option,
+    empty,
     flat_keys,
     given_once,
+    written,
 )
 from evcalc.validation import BEYOND_WHOLE, read_toml
 
@@ -55,6 +57,9 @@ PIPELINE_CHUNK = 4
 """Combinations per pipeline chunk: some tens to a few hundred milliseconds."""
 _VALIDATE_ALL = 2000  # a range with more values than this is validated at its ends only
 _NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+
+if TYPE_CHECKING:
+    from evcalc.design import Design
 
 Route = Literal["pipeline", "batch"]
 
@@ -103,6 +108,9 @@ class Plan:
     name: str = ""
     fixed: dict[str, Any] = field(default_factory=dict)
     """What ``fix = "sized"`` fixed, key by key."""
+    held_pack: float | None = None
+    """The pack the curb mass holds, set for every row as ``battery.curb_pack_mass`` where
+    the spec does not state it: the base spec's own pack (:func:`_held_pack`). [kg]"""
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -401,14 +409,14 @@ def build_plan(
     base = read_toml(spec_path)
     base_spec = parse_spec(base, spec_file)
     name = (sweep.name if sweep is not None else "") or base_spec.name or spec_path.stem
-    in_file = flat_keys(sweep.set if sweep else {}, _empty)
+    in_file = flat_keys(sweep.set if sweep else {}, empty)
     overlay = [(k, v, f"set.{k}") for k, v, _ in in_file]
     overlay += [(k, v, f"--set {k}") for k, v in settings]
     given_once(
         [(k, f"set.{shown} in {sweep_file}") for k, _, shown in in_file]
         + [(k, f"vary.{k} in {sweep_file}") for k in (sweep.vary if sweep else {})]
-        + [(k, f'--set "{k}={_written(v)}"') for k, v in settings]
-        + [(k, f'--vary "{k}={_written(v)}"') for k, v in vary]
+        + [(k, f'--set "{k}={written(v)}"') for k, v in settings]
+        + [(k, f'--vary "{k}={written(v)}"') for k, v in vary]
     )
     for key, value, where in overlay:
         set_path(base, key, value, where)
@@ -429,8 +437,10 @@ def build_plan(
         where = _where(source, key)
         varied.append(_expand(key, value, where, base, spec_file, catalogue, sample is not None))
     fixed: dict[str, Any] = {}
+    sized: Design | None = None
     if fix_sized or (sweep is not None and sweep.fix == "sized"):
-        fixed = _fix_sized(base, base_spec, spec_file, catalogues, {v.key for v in varied})
+        fixed, sized = _fix_sized(base, base_spec, spec_file, catalogues, {v.key for v in varied})
+    held = _held_pack(base, base_spec, spec_file, catalogues, {v.key for v in varied}, sized)
     _objective_chooses(varied, base_spec, fixed)
     dims = _dimensions(varied, sample, seed)
     sizing = [d for d in dims if not set(d.keys) <= set(BATCH_KEYS)]
@@ -439,7 +449,7 @@ def build_plan(
         key=lambda d: BATCH_KEYS.index(d.keys[0]),
     )
     extra = tuple(str(Path(c).resolve()) for c in catalogues)
-    plan = Plan(base, str(spec_path.resolve()), extra, sizing, batch, name, fixed)
+    plan = Plan(base, str(spec_path.resolve()), extra, sizing, batch, name, fixed, held)
     plan.validate()
     return plan
 
@@ -469,35 +479,6 @@ def _objective_chooses(varied: Sequence[_Varied], spec: Spec, fixed: dict[str, A
             'vary it where powertrain.motor or battery.cell is left to the choice ("auto" or a '
             "list of ids)"
         )
-
-
-def _empty(value: Any) -> bool:
-    """A ``[set]`` table that is a value (an empty one) rather than keys within it."""
-    return not value
-
-
-def _written(value: Any) -> str:
-    """A ``--set`` or ``--vary`` value as the command line writes it (for messages)."""
-    if isinstance(value, Range):
-        if value.step is not None:
-            return f"{value.start}:{value.to}:{value.step}"
-        value = {"from": value.start, "to": value.to, "steps": value.steps}
-    if isinstance(value, CatalogueFilter):
-        value = value.model_dump(exclude_none=True, exclude={"all"}) or "all"
-    if isinstance(value, list):
-        return ",".join(v if isinstance(v, str) else _toml(v) for v in value)
-    return value if isinstance(value, str) else _toml(value)
-
-
-def _toml(value: Any) -> str:
-    """A value as TOML writes it inline."""
-    if isinstance(value, dict):
-        return "{" + ", ".join(f"{k} = {_toml(v)}" for k, v in value.items()) + "}"
-    if isinstance(value, list):
-        return "[" + ", ".join(map(_toml, value)) + "]"
-    if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    return str(value).lower() if isinstance(value, bool) else repr(value)
 
 
 def _validated(
@@ -592,8 +573,9 @@ def _fix_sized(
     spec_file: str,
     extra: Sequence[Path],
     varied: set[str],
-) -> dict[str, Any]:
-    """Size the base spec once; fix its motor, ratio, cell and counts where not varied."""
+) -> tuple[dict[str, Any], Design]:
+    """Size the base spec once; fix its motor, ratio, cell and counts where not varied. The
+    keys fixed, and the design sized."""
     from evcalc.pipeline import SIZE_STEPS, run
 
     design = run(spec, spec_file, SIZE_STEPS, extra)
@@ -614,4 +596,40 @@ def _fix_sized(
     kept = {k: v for k, v in fixed.items() if k not in varied}
     for key, value in kept.items():
         set_path(base, key, value, key)
-    return kept
+    return kept, design
+
+
+HELD_KEYS = ("battery.pack_in_curb_mass", "battery.curb_pack_mass")
+"""The keys that say which pack the curb mass holds."""
+
+
+def _held_pack(
+    base: dict[str, Any],
+    spec: Spec,
+    spec_file: str,
+    extra: Sequence[Path],
+    varied: set[str],
+    sized: Design | None,
+) -> float | None:
+    """The pack the curb mass holds, set in the base as ``battery.curb_pack_mass`` where the
+    spec says the curb mass holds its pack (``pack_in_curb_mass = true``) without saying
+    which: the base spec's own pack, as ``size`` gives it (``sized``, when the sweep sized
+    it already). So a row whose pack differs from it (another cell, count or payload) carries
+    the difference, each row what ``size`` gives with its values and that key. None where
+    the spec states it, varies it, has no battery, or its base sizes no pack (rows then keep
+    the warning ``pack.curb-mass-open``). [kg]"""
+    from evcalc.sizing.bank_design import storage_kind
+
+    b = spec.battery
+    if storage_kind(spec) == "supercap" or not b.pack_in_curb_mass:
+        return None
+    if b.curb_pack_mass is not None or varied & set(HELD_KEYS):
+        return None
+    if sized is None:
+        from evcalc.pipeline import SIZE_STEPS, run
+
+        sized = run(spec, spec_file, SIZE_STEPS, extra)
+    if sized.pack is None:
+        return None
+    set_path(base, HELD_KEYS[1], sized.pack.mass, HELD_KEYS[1])
+    return sized.pack.mass

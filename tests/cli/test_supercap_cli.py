@@ -86,11 +86,19 @@ def test_a_sweep_over_the_bank_s_strings_carries_its_figures(tmp_path: Path) -> 
     swing = [float(r["bank_voltage_max_v"]) - float(r["bank_voltage_min_v"]) for r in rows]
     assert usable == sorted(usable) and swing == sorted(swing, reverse=True)
     # the van's curb mass holds no bank (supercap.curb_bank_mass = 0): each row's vehicle
-    # carries its own bank, 108 kg a string, and uses more energy for it
+    # carries its own bank, 108 kg a string, and uses more energy for it; and its pack's
+    # difference from the pack the curb mass holds (the base spec's, as the sweep says: the
+    # heavier van may need another battery pack)
     bank = [float(r["bank_mass_kg"]) for r in rows]
+    pack = [float(r["pack_mass_kg"]) for r in rows]
     mass = [float(r["mass_kg"]) for r in rows]
     assert bank == pytest.approx([108.0, 216.0, 324.0])
-    assert [m - mass[0] for m in mass] == pytest.approx([b - bank[0] for b in bank])
+    assert "holds the base spec's pack" in text
+    code, summary, err = run(*args, "--json", "-o", str(tmp_path / "again.csv"))
+    held = json.loads(summary)["curb_pack_mass_kg"]
+    base = mass[0] - bank[0] - (pack[0] - held)
+    expected = [base + b + p - held for b, p in zip(bank, pack, strict=True)]
+    assert mass[1:] == pytest.approx(expected[1:], rel=1e-12)
     energy = [float(r["energy_wh_per_km"]) for r in rows]
     assert energy[0] < energy[1] < energy[2]
 

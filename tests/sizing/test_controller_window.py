@@ -14,7 +14,7 @@ import pytest
 from evcalc.catalogue.loader import load_catalogue
 from evcalc.sizing.pack import controller_window
 from evcalc.spec import load_spec
-from tests.sweep.helpers import FIXED, invoke, read_rows, write_spec
+from tests.sweep.helpers import FIXED, HELD, invoke, read_rows, write_spec
 
 CATALOGUE = load_catalogue()
 M50LT = CATALOGUE.cell("lg-inr21700-m50lt")  # 2.5 V cut-off, 4.2 V full
@@ -162,5 +162,5 @@ def test_a_swept_design_with_the_spec_s_window_gives_size_s_rows(tmp_path: Path)
     rows = read_rows(out)
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 2
     for i, parallel in enumerate(("30", "40")):
-        spec = write_spec(tmp_path, f"p{parallel}", changes | {"battery.parallel": parallel})
+        spec = write_spec(tmp_path, f"p{parallel}", changes | HELD | {"battery.parallel": parallel})
         check_row(rows[i], size_figures(spec))

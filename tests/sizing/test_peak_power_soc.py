@@ -142,7 +142,7 @@ def test_a_state_of_charge_beyond_full_is_an_input_error(tmp_path: Path) -> None
 def test_a_swept_design_judged_at_the_state_of_charge_gives_size_s_rows(tmp_path: Path) -> None:
     # the sweep's batch judges the cycle's powers at the same state of charge as size does:
     # its rows equal size's, design by design
-    from tests.sweep.helpers import FIXED, invoke, read_rows, write_spec
+    from tests.sweep.helpers import FIXED, HELD, invoke, read_rows, write_spec
     from tests.sweep.test_equal_to_size import check_row, size_figures
 
     changes = FIXED | {"battery.peak_power_soc": "0.5"}
@@ -155,5 +155,5 @@ def test_a_swept_design_judged_at_the_state_of_charge_gives_size_s_rows(tmp_path
     rows = read_rows(out)
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 2
     for i, parallel in enumerate(("8", "12")):
-        spec = write_spec(tmp_path, f"p{parallel}", changes | {"battery.parallel": parallel})
+        spec = write_spec(tmp_path, f"p{parallel}", changes | HELD | {"battery.parallel": parallel})
         check_row(rows[i], size_figures(spec))

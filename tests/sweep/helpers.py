@@ -24,7 +24,8 @@ FIXED = {
 }
 HELD = {
     # the pack the curb mass holds: the fixed one (100 x 30 x 67.5 g x 1.4); a row with
-    # another pack carries the difference, and size of the row's spec does the same
+    # another pack carries the difference, and size of the row's spec does the same; a sweep
+    # of a spec that does not state it takes its base's pack (for FIXED, this one)
     "battery.curb_pack_mass": '"283.5 kg"',
 }
 

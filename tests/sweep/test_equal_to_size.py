@@ -79,10 +79,13 @@ def test_sizing_keys_go_through_the_pipeline_as_size_does(tmp_path: Path) -> Non
     assert code == 0, err
     rows = read_rows(out)
     assert len(rows) == 6
+    # the curb mass holds the base spec's own pack, as size sizes it: each row carries the
+    # difference of its pack, as size does with that pack stated (battery.curb_pack_mass)
+    held = size_figures(CITY_CAR)["pack_mass_kg"]
+    assert isinstance(held, float)
     for i, (cell, distance) in enumerate((c, r) for c in cells for r in ranges):
-        spec = write_spec(
-            tmp_path, f"s{i}", {"battery.cell": f'"{cell}"', "requirements.range": f'"{distance}"'}
-        )
+        values = {"battery.cell": f'"{cell}"', "requirements.range": f'"{distance}"'}
+        spec = write_spec(tmp_path, f"s{i}", values | {"battery.curb_pack_mass": repr(held)})
         assert rows[i]["design"] == str(i)
         assert rows[i]["battery.cell"] == cell
         assert rows[i]["evaluated_by"] == "pipeline"
@@ -114,7 +117,7 @@ def test_a_fixed_design_goes_through_the_batch_as_size_does(tmp_path: Path, work
         spec = write_spec(
             tmp_path,
             f"s{i}",
-            FIXED | {"powertrain.gear_ratio": ratio, "battery.parallel": parallel},
+            FIXED | HELD | {"powertrain.gear_ratio": ratio, "battery.parallel": parallel},
         )
         expected = size_figures(spec)
         check_row(rows[i], expected)
@@ -144,7 +147,9 @@ def test_payload_and_series_in_the_batch_as_size_does(tmp_path: Path) -> None:
         (w, s) for w in ("0 kg", "350 kg", "700 kg") for s in ("96", "104")
     ):
         spec = write_spec(
-            tmp_path, f"s{i}", FIXED | {"vehicle.payload": f'"{payload}"', "battery.series": series}
+            tmp_path,
+            f"s{i}",
+            FIXED | HELD | {"vehicle.payload": f'"{payload}"', "battery.series": series},
         )
         check_row(rows[i], size_figures(spec))
 
@@ -229,7 +234,7 @@ def test_infeasible_designs_in_the_batch_give_size_s_reasons(tmp_path: Path) -> 
         spec = write_spec(
             tmp_path,
             f"s{i}",
-            FIXED | {"powertrain.gear_ratio": ratio, "battery.parallel": parallel},
+            FIXED | HELD | {"powertrain.gear_ratio": ratio, "battery.parallel": parallel},
         )
         code, out, err = invoke("size", str(spec), "--json")
         assert code in (0, 1), err
@@ -281,7 +286,7 @@ def test_a_batch_on_us06_gives_size_s_traction_runs(tmp_path: Path) -> None:
     rows = read_rows(out)
     assert [r["evaluated_by"] for r in rows] == ["batch", "batch"]
     for row, parallel in zip(rows, ["30", "40"], strict=True):
-        spec = write_spec(tmp_path, f"p{parallel}", us06 | {"battery.parallel": parallel})
+        spec = write_spec(tmp_path, f"p{parallel}", us06 | HELD | {"battery.parallel": parallel})
         code, stdout, err = invoke("size", str(spec), "--json")
         assert code == 1, err
         expected = json.loads(stdout)
@@ -327,7 +332,9 @@ def test_a_coastdown_spec_in_the_batch_as_size_does(tmp_path: Path) -> None:
     ):
         spec = tmp_path / f"s{i}.toml"
         spec.write_text(
-            spec_text({"vehicle.payload": f'"{payload}"', "battery.parallel": parallel}, base)
+            spec_text(
+                HELD | {"vehicle.payload": f'"{payload}"', "battery.parallel": parallel}, base
+            )
         )
         check_row(rows[i], size_figures(spec))
     # more payload, more rolling resistance: the energy per km rises with it
