@@ -35,6 +35,7 @@ from pydantic import BaseModel
 
 from evcalc.errors import InputError, UsageError
 from evcalc.spec import Spec, parse_spec
+from evcalc.sweeps.chunking import BATCH_CHUNK, MASS_KEYS, by_cost, in_parts
 from evcalc.sweeps.filters import catalogue_ids
 from evcalc.sweeps.model import (
     CatalogueFilter,
@@ -51,8 +52,6 @@ from evcalc.validation import BEYOND_WHOLE, read_toml
 
 BATCH_KEYS = ("vehicle.payload", "powertrain.gear_ratio", "battery.series", "battery.parallel")
 """Keys a fixed design is judged over in one batch, in the order they vary (last fastest)."""
-BATCH_CHUNK = 2048
-"""Designs per batch chunk: a few hundred milliseconds of cycle checks on a core."""
 PIPELINE_CHUNK = 4
 """Combinations per pipeline chunk: some tens to a few hundred milliseconds."""
 _VALIDATE_ALL = 2000  # a range with more values than this is validated at its ends only
@@ -144,6 +143,8 @@ class Plan:
 
     def chunks(self) -> Iterator[Chunk]:
         """The work in order of the design index; groups validated as they are reached."""
+        from evcalc.sizing.demand import curb_pack_mass
+
         per_group = math.prod(len(d.values) for d in self.batch)
         batch_keys = [k for d in self.batch for k in d.keys]
         auto_varied = {k for k in batch_keys if _any_auto(self.batch, k)}
@@ -166,7 +167,13 @@ class Plan:
             if fixed:
                 if pending:
                     yield flush()
-                for part in _batched(combos, BATCH_CHUNK):
+                # rows that carry their own pack: each mass a motor step, the chunk cut by cost
+                by_mass = curb_pack_mass(spec) is not None and bool(
+                    set(MASS_KEYS[1:]) & set(batch_keys)
+                )
+                at = [batch_keys.index(k) for k in MASS_KEYS if k in batch_keys]
+                parts = by_cost(combos, at) if by_mass else in_parts(combos, BATCH_CHUNK)
+                for part in parts:
                     values = [own + tuple(itertools.chain.from_iterable(c)) for c in part]
                     items = tuple(zip(range(index, index + len(values)), values, strict=True))
                     index += len(values)
@@ -180,12 +187,6 @@ class Plan:
                     yield flush()
         if pending:
             yield flush()
-
-
-def _batched(items: Iterator[Any], size: int) -> Iterator[list[Any]]:
-    """Consecutive lists of ``size`` items (the last may be shorter)."""
-    while part := list(itertools.islice(items, size)):
-        yield part
 
 
 def _any_auto(dims: list[Dimension], key: str) -> bool:

@@ -1,0 +1,40 @@
+"""Batch chunks whose rows carry their own vehicle mass are cut by the work they hold (each
+distinct mass a motor step), so a chunk stays a few hundred milliseconds and an interrupted
+sweep stops soon; other batch chunks hold BATCH_CHUNK rows."""
+
+from __future__ import annotations
+
+import itertools
+
+from evcalc.sweeps.chunking import BATCH_CHUNK, by_cost, in_parts
+
+
+def combos(payloads: list[float], ratios: list[float], parallels: list[int]) -> list[tuple]:  # type: ignore[type-arg]
+    """Combinations as the plan gives them: one tuple of values per dimension."""
+    return list(
+        itertools.product(
+            [(w,) for w in payloads], [(i,) for i in ratios], [(n,) for n in parallels]
+        )
+    )
+
+
+def test_rows_of_distinct_masses_make_small_chunks() -> None:
+    # each row its own mass and (mass, ratio): 16 + 2.6 + 0.1 = 18.7 ms a row, so a chunk
+    # reaches 500 ms at its 27th row (26 x 18.7 = 486.2, 27 x 18.7 = 504.9)
+    items = combos([0.0], [10.0], list(range(20, 120)))
+    parts = list(by_cost(iter(items), [0, 2]))
+    assert [len(p) for p in parts] == [27, 27, 27, 19]
+    assert [x for p in parts for x in p] == items  # in order, none lost
+
+
+def test_rows_of_one_mass_share_its_motor_step() -> None:
+    # one mass, every row another ratio: 16 ms once, then 2.7 ms a row: 500 ms at the 180th
+    # (16 + 179 x 2.7 = 499.3, 16 + 180 x 2.7 = 502)
+    items = combos([0.0], [8 + k / 100 for k in range(400)], [30])
+    parts = list(by_cost(iter(items), [0, 2]))
+    assert [len(p) for p in parts] == [180, 180, 40]
+
+
+def test_other_batch_chunks_hold_batch_chunk_rows() -> None:
+    parts = list(in_parts(iter(range(5000)), BATCH_CHUNK))
+    assert [len(p) for p in parts] == [2048, 2048, 904]
