@@ -599,7 +599,12 @@ def designs_at_ratios(
     traction = base.traction(0.0)
     at = np.asarray(ratios, dtype=np.float64)
     choices = choose_at(spec, base.demand, motor, at, traction, cycle, catalogue.cells)
-    choices = as_built(spec, base.demand, choices, at, cycle)
+    # each design fixes its ratio (the batch's rows set it): analysed as built, as size does
+    # for the row's spec, even where the group's spec leaves the ratio "auto"
+    own = spec.model_copy(
+        update={"powertrain": spec.powertrain.model_copy(update={"gear_ratio": float(at[0])})}
+    )
+    choices = as_built(own, base.demand, choices, at, cycle)
     designs = [
         replace(
             base,

@@ -340,3 +340,42 @@ def test_a_coastdown_spec_in_the_batch_as_size_does(tmp_path: Path) -> None:
     # more payload, more rolling resistance: the energy per km rises with it
     per_km = [float(r["energy_wh_per_km"]) for r in rows[::2]]
     assert per_km[0] < per_km[1] < per_km[2]
+
+
+def test_a_varied_ratio_outside_the_interval_is_analysed_as_built_as_size_does(
+    tmp_path: Path,
+) -> None:
+    # --fix-sized leaves the varied ratio "auto" in the group's spec; each row fixes it, so a
+    # ratio the motor step rejects (8, below the sized car's interval) is the design as built,
+    # its pack judged and the cycle driven, as size gives it for the row's spec (the batch
+    # said "no catalogue motor meets the demand", with no pack and no range)
+    base = size_figures(CITY_CAR)
+    out = tmp_path / "rows.csv"
+    code, _, err = invoke(
+        "sweep",
+        str(CITY_CAR),
+        "--fix-sized",
+        "--vary",
+        "powertrain.gear_ratio=8,10",
+        "--vary",
+        "battery.parallel=28,30",
+        "--workers",
+        "1",
+        "-o",
+        str(out),
+    )
+    assert code in (0, 1), err
+    rows = read_rows(out)
+    assert [r["evaluated_by"] for r in rows] == ["batch"] * 4
+    for row in rows:
+        values = {
+            "powertrain.motor": f'"{base["motor"]}"',
+            "powertrain.gear_ratio": row["powertrain.gear_ratio"],
+            "battery.cell": f'"{base["cell"]}"',
+            "battery.series": str(base["series"]),
+            "battery.parallel": row["battery.parallel"],
+            "battery.curb_pack_mass": repr(base["pack_mass_kg"]),
+        }
+        name = f"r{row['design']}"
+        check_row(row, size_figures(write_spec(tmp_path, name, values)))
+    assert "as built" in rows[0]["reasons"] and rows[0]["range_km"]
