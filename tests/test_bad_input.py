@@ -341,3 +341,71 @@ def test_an_empty_motor_list_and_an_unknown_filter_say_so(tmp_path: Path) -> Non
         app, ["sweep", str(city), "--vary", 'battery.cell={chemistry="NMX"}']
     )
     assert result.exit_code == 2 and "chemistries: lfp, nca, nmc" in result.stderr
+
+
+def test_a_key_in_the_wrong_table_names_the_table_that_takes_it(tmp_path: Path) -> None:
+    # a user trial: vehicle.pack_in_curb_mass got 'did you mean "curb_mass"?'
+    path = spec_with(
+        tmp_path, CITY_CAR.replace("[vehicle]\n", "[vehicle]\npack_in_curb_mass = false\n")
+    )
+    code, _, err = run("size", path)
+    assert code == 2
+    assert err.strip() == (
+        f"evcalc: error: {path}: vehicle.pack_in_curb_mass: unknown key in this table; "
+        "it is battery.pack_in_curb_mass"
+    )
+
+
+def test_a_misspelt_waypoint_key_gets_a_suggestion(tmp_path: Path) -> None:
+    # a user trial: the list position stopped the lookup of the waypoint's keys
+    text = (ROOT / "specs" / "robots" / "cargo-robot-route.toml").read_text(encoding="utf-8")
+    path = spec_with(tmp_path, text.replace("dwell =", "dwel =", 1))
+    code, _, err = run("path", path)
+    assert code == 2
+    assert err.startswith(f"evcalc: error: {path}: requirements.path.waypoints[")
+    assert '.dwel: unknown key; did you mean "dwell"?' in err.splitlines()[0]
+
+
+def test_a_boolean_given_is_echoed_as_toml_writes_it(tmp_path: Path) -> None:
+    # a user trial: "given False", Python's spelling
+    path = spec_with(tmp_path, CITY_CAR.replace("[battery]\n", "[battery]\nseries = false\n", 1))
+    code, _, err = run("size", path)
+    assert code == 2
+    assert f"{path}: battery.series: given false; expected" in err
+
+
+def test_wheels_that_would_overlap_are_an_input_error(tmp_path: Path) -> None:
+    # a user trial: wheel_radius = "235" (metres, bare) was a note and 16 failing rules, exit 1
+    path = spec_with(tmp_path, CITY_CAR.replace('wheel_radius = "0.30 m"', 'wheel_radius = "235"'))
+    code, _, err = run("size", path)
+    assert code == 2
+    assert err.strip() == (
+        f'evcalc: error: {path}: vehicle.wheel_radius: given "235"; read as 235 m; expected at '
+        "most half the wheelbase (1.58 m): front and rear wheels would overlap (the rolling "
+        "radius, not the diameter)"
+    )
+    # half the 3.16 m wheelbase passes: the wheels touch, they do not overlap
+    fits = spec_with(
+        tmp_path, CITY_CAR.replace('wheel_radius = "0.30 m"', 'wheel_radius = "1.58 m"')
+    )
+    assert run("demand", fits)[0] in (0, 1)
+
+
+def test_a_differential_drive_s_large_wheels_ride_beside_casters(tmp_path: Path) -> None:
+    """A differential drive's far end rides on casters: a wheel of more than half the
+    wheelbase is no overlap there."""
+    text = (ROOT / "specs" / "robots" / "cargo-robot-route.toml").read_text(encoding="utf-8")
+    path = spec_with(tmp_path, text.replace('wheel_radius = "0.23 m"', 'wheel_radius = "0.8 m"'))
+    code, _, err = run("path", path)
+    assert code in (0, 1)
+    assert "wheel_radius" not in err
+
+
+def test_a_three_wheeler_s_single_wheel_stands_beside_the_other_axle_s_pair(tmp_path: Path) -> None:
+    """A three-wheeler's single wheel is on the centre line, the other axle's two beside it:
+    a diameter beyond the wheelbase is no overlap (a review)."""
+    text = (ROOT / "specs" / "delivery-trike.toml").read_text(encoding="utf-8")
+    path = spec_with(tmp_path, text.replace('wheel_radius = "0.27 m"', 'wheel_radius = "1.0 m"'))
+    code, _, err = run("demand", path)
+    assert code in (0, 1)
+    assert "wheel_radius" not in err

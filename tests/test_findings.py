@@ -12,6 +12,7 @@ from typer.testing import CliRunner
 from evcalc.cli import app
 from evcalc.findings import CODES, Finding, messages
 from evcalc.pipeline import SIZE_STEPS, run
+from evcalc.robot.rules import PATH_OWNED
 from evcalc.rule_set import RULES
 from evcalc.spec import load_spec
 from tests.conftest import ROOT
@@ -50,11 +51,19 @@ def test_every_code_is_documented_with_its_step_severity_unit_and_owner() -> Non
     docs = (ROOT / "docs" / "json-output.md").read_text()
     rows = {line.split("|")[1].strip(" `"): line for line in docs.splitlines() if "| `" in line}
     owner = {c: r.id for r in RULES for c in r.findings}
+    robot: dict[str, list[str]] = {}  # a robot's rules own the path's codes
+    for rule_id, codes in PATH_OWNED.items():
+        for code in codes:
+            if code not in owner:
+                robot.setdefault(code, []).append(rule_id)
     for code, c in CODES.items():
         assert code in rows, code
         cells = [cell.strip(" `") for cell in rows[code].split("|")[1:-1]]
         assert cells[1:4] == [c.step, c.severity, c.unit or "-"], code
-        assert cells[6] == owner.get(code, "design.verdicts"), code
+        if code in robot:
+            assert all(f"`{r}`" in rows[code].split("|")[-2] for r in robot[code]), code
+        else:
+            assert cells[6] == owner.get(code, "design.verdicts"), code
 
 
 def test_every_rule_lists_the_codes_it_owns_in_the_docs() -> None:
@@ -157,3 +166,23 @@ def test_a_figure_and_its_limit_always_read_apart() -> None:
     assert CODES["cycle.range"].describe(short) == (
         "range 269.99 km on wltc3b is short of the required 270 km"
     )
+
+
+def test_sentences_write_figures_as_the_tables_do() -> None:
+    """A user trial: "asked for 1.366e+04 N" beside tables that write 11,162 N, and a grade
+    "needs 0.12 ... limits it to 0.118" beside tables that write 12 %."""
+    traction = Finding(
+        "cycle.traction", 13_660.4, 11_010.0, {"start": 10.0, "end": 11.0, "steps": 2}
+    )
+    assert "asked for 13,660 N" in traction.message
+    assert "beyond the 11,010 N they give" in traction.message
+    assert "e+0" not in traction.message
+    # a figure and a limit that read alike at four digits get the digits that set them apart
+    close = Finding("cycle.traction", 12_345.6, 12_346.0, {"start": 1.0, "end": 1.0, "steps": 1})
+    assert "12,345.6 N" in close.message and "12,346 N" in close.message
+    # a figure that rounds up to 10,000 is written as one (a review: "1e+04")
+    up = Finding("cycle.traction", 9_999.6, 9_000.0, {"start": 1.0, "end": 1.0, "steps": 1})
+    assert "asked for 10,000 N" in up.message and "the 9000 N they give" in up.message
+    grade = Finding("stability.grade", 0.12, 0.118, {"limited_by": "traction (rear axle driven)"})
+    assert "the required grade needs 12 % but traction" in grade.message
+    assert "limits it to 11.8 % (margin 0.98)" in grade.message

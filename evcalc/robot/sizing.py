@@ -34,6 +34,7 @@ from evcalc.findings import Finding, messages, violations
 from evcalc.robot.drive import MotorRun, WheelLoads, drive_motors, rolling, wheel_loads
 from evcalc.robot.pack import PathPack, judge_pack
 from evcalc.robot.path import RobotPath
+from evcalc.robot.tipping import Tipping, tip_findings, tipping
 from evcalc.sizing.cycle_check import range_findings, step_runs, strings_for
 from evcalc.sizing.demand import Demand, Envelope, MassBreakdown
 from evcalc.sizing.motor_fit import RATIO_TOLERANCE, allowed_ratios, drive_words
@@ -90,10 +91,16 @@ class PathDesign(NamedTuple):
     tied: tuple[str, ...] = ()
     """The ids of the wheel motors in the objective's band with the chosen one, itself among
     them (:func:`evcalc.sizing.objective.best`)."""
+    tip: Tipping | None = None
+    """What the path asks against the robot's tip-over limits (:mod:`evcalc.robot.tipping`)."""
 
     @property
     def feasible(self) -> bool:
         return not violations(self.findings)
+
+    def score(self, c: WheelMotor) -> float:
+        """A wheel motor's score by the spec's objective (:func:`_score`)."""
+        return _score(self.spec, self.loads, c)
 
     @property
     def reasons(self) -> list[str]:
@@ -215,10 +222,16 @@ def wheel_findings(loads: WheelLoads, run: MotorRun) -> list[Finding]:
     return out
 
 
+def motors_reach(spec: Spec, motor: MotorEntry, ratio: float) -> float:
+    """The speed the wheel motors reach at their maximum speed through ``ratio``: their
+    maximum speed times r / i. [m/s]"""
+    return motor.max_speed * spec.vehicle.wheel_radius / ratio
+
+
 def top_speed_findings(spec: Spec, motor: MotorEntry, ratio: float) -> list[Finding]:
-    """``requirements.top_speed`` beyond what the wheel motors reach at ``ratio`` (their
-    maximum speed times r / i; a fixed ratio can miss it)."""
-    reach = motor.max_speed * spec.vehicle.wheel_radius / ratio
+    """``requirements.top_speed`` beyond what the wheel motors reach at ``ratio``
+    (:func:`motors_reach`; a fixed ratio can miss it)."""
+    reach = motors_reach(spec, motor, ratio)
     top = spec.requirements.top_speed
     if reach >= top * (1.0 - 1e-9):
         return []
@@ -296,7 +309,9 @@ def size_on_path(
     motors = candidate_motors(spec, catalogue, spec_file)
     judged = [_judge(spec, loads, m) for m in motors.values()]
     feasible = [c for c in judged if c.feasible]
-    findings: list[Finding] = leg_findings(path) + traction_findings(loads)
+    tip = tipping(spec, path)
+    findings: list[Finding] = leg_findings(path) + tip_findings(spec, path, tip)
+    findings += traction_findings(loads)
     choice = None
     tied: tuple[str, ...] = ()
     if feasible:
@@ -335,7 +350,19 @@ def size_on_path(
         )
         ordered = tuple(judged)
         return PathDesign(
-            spec, spec_file, path, loads, ordered, None, None, None, (), None, None, tuple(findings)
+            spec,
+            spec_file,
+            path,
+            loads,
+            ordered,
+            None,
+            None,
+            None,
+            (),
+            None,
+            None,
+            tuple(findings),
+            tip=tip,
         )
     ratio = choice.ratio if choice.ratio is not None else float(spec.powertrain.gear_ratio)
     run = drive_motors(spec, loads, choice.motor, np.array([ratio]))
@@ -368,6 +395,7 @@ def size_on_path(
         tuple(findings),
         on_path,
         tied,
+        tip,
     )
 
 
