@@ -439,7 +439,7 @@ def _with_choices(designs: Sequence[Design], choices: Sequence[MotorChoice]) -> 
     """The motor step's results for designs that share their vehicle (they differ in the
     motor's ratio at most): each design's choice, its demand on the motor and its performance,
     the performances of one motor at all the chosen ratios in one pass."""
-    from evcalc.sizing.motor_fit import performances, shortfalls, with_motor
+    from evcalc.sizing.motor_fit import performances, shortfalls, with_motors
     from evcalc.sizing.motor_select import as_built_finding, no_motor
 
     out = [
@@ -453,12 +453,11 @@ def _with_choices(designs: Sequence[Design], choices: Sequence[MotorChoice]) -> 
     trains = [p for k in chosen if (p := out[k].powertrain) is not None]
     motor, count = trains[0].motor, trains[0].count
     assert all(p.motor is motor for p in trains)  # one motor, one vehicle
-    performed = performances(
-        motor, count, [p.ratio for p in trains], first.spec, first.demand, first.traction
-    )
-    for k, train, perf in zip(chosen, trains, performed, strict=True):
+    ratios = [p.ratio for p in trains]
+    performed = performances(motor, count, ratios, first.spec, first.demand, first.traction)
+    demands = with_motors(first.spec, first.demand, motor, count, ratios)
+    for k, perf, demand in zip(chosen, performed, demands, strict=True):
         d = out[k]
-        demand = with_motor(d.spec, d.demand, motor, count, train.ratio)
         found = shortfalls(perf) + as_built_finding(choices[k])
         out[k] = d.with_step("motor", found, demand=demand, performance=perf)
     return out

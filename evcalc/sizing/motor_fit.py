@@ -9,7 +9,7 @@ judges many ratios in one call; one ratio is the one-element case of the same ar
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -28,7 +28,6 @@ from evcalc.sizing.demand import (
     launch_grip,
     motor_as_specified,
     resistance,
-    with_powertrain,
 )
 from evcalc.spec import Spec
 
@@ -372,28 +371,52 @@ def performances(
 
 
 def with_motor(spec: Spec, demand: Demand, motor: MotorEntry, count: int, ratio: float) -> Demand:
-    """The demand with motor-side and battery-side figures for the chosen motor and ratio."""
+    """The demand with motor-side and battery-side figures for the chosen motor and ratio
+    (:func:`with_motors` at one ratio)."""
+    return with_motors(spec, demand, motor, count, [ratio])[0]
+
+
+def with_motors(
+    spec: Spec, demand: Demand, motor: MotorEntry, count: int, ratios: Sequence[float]
+) -> list[Demand]:
+    """The demand with motor-side and battery-side figures for the motor at each of the
+    ``ratios`` (one design each): each operating point's motor torque, speed and electrical
+    power over all the ratios in one pass."""
     fixed = spec.powertrain.motor_efficiency
     model = motor_as_specified(spec, motor)
+    eta = spec.powertrain.drivetrain_efficiency
+    aux = spec.powertrain.auxiliary_power
+    i = np.asarray(ratios, dtype=np.float64)
+    at = range(len(i))
 
-    def fill(p: OperatingPoint) -> OperatingPoint:
-        p = with_powertrain(spec, p, ratio, count)
-        assert p.motor_speed is not None and p.motor_torque is not None
+    def fill(p: OperatingPoint) -> list[OperatingPoint]:
         # the motors' electrical power at the point: shaft power plus their losses (a motor
         # holding torque at rest, the hill start, draws its copper loss)
-        electrical = count * float(model.electrical_power(p.motor_speed, p.motor_torque))
-        return p._replace(battery_power=electrical + spec.powertrain.auxiliary_power)
+        torque = np.broadcast_to(drivetrain.motor_torque(p.wheel_torque, i, eta, count), i.shape)
+        speed = np.broadcast_to(drivetrain.motor_speed(p.wheel_speed, i), i.shape)
+        electrical = count * np.asarray(model.electrical_power(speed, torque), dtype=np.float64)
+        battery = (electrical + aux).tolist()
+        t, w = torque.tolist(), speed.tolist()
+        return [
+            p._replace(motor_torque=t[k], motor_speed=w[k], battery_power=battery[k]) for k in at
+        ]
 
     points = {name: fill(p) for name, p in demand.points.items()}
     usable = {name: fill(p) for name, p in demand.usable.items()}
-    return demand._replace(
-        points=points,
-        usable=usable,
-        peak=envelope(list(usable.values())),
-        continuous=envelope([p for name, p in usable.items() if name in SUSTAINED]),
-        gear_ratio=ratio,
-        motor_efficiency=None if fixed == "catalogue" else float(fixed),
-    )
+    out = []
+    for k in at:
+        own = {name: ps[k] for name, ps in usable.items()}
+        out.append(
+            demand._replace(
+                points={name: ps[k] for name, ps in points.items()},
+                usable=own,
+                peak=envelope(list(own.values())),
+                continuous=envelope([p for name, p in own.items() if name in SUSTAINED]),
+                gear_ratio=float(i[k]),
+                motor_efficiency=None if fixed == "catalogue" else float(fixed),
+            )
+        )
+    return out
 
 
 def shortfalls(perf: Performance) -> list[Finding]:
