@@ -19,9 +19,11 @@ def in_parts(items: Iterator[Any], size: int) -> Iterator[list[Any]]:
 
 MASS_KEYS = ("vehicle.payload", "battery.series", "battery.parallel")
 """The batch keys that set a row's vehicle mass where the vehicle carries its pack."""
-_MASS_MS, _RATIO_MS, _ROW_MS, _CHUNK_MS = 16.0, 2.6, 0.1, 500.0
-"""What a batch chunk costs (measured: the motor step of a vehicle mass, of each ratio at
-that mass, a row's cycle check), and the work a chunk holds at most. [ms]"""
+_MASS_MS, _RATIO_MS, _ROW_MS, _CHUNK_MS = 3.5, 0.7, 0.1, 500.0
+"""What a batch chunk costs (measured on the budget sweep's city car: the motor step of a
+vehicle mass, of each ratio at that mass with its pack's needs, a row's cycle check), and
+the work a chunk holds at most. Rows that cannot follow the cycle, each driven alone by the
+forward simulation (some 7 ms on WLTC), are not foreseen. [ms]"""
 
 
 def by_cost(items: Iterator[Any], mass_at: list[int]) -> Iterator[list[Any]]:

@@ -19,20 +19,20 @@ def combos(payloads: list[float], ratios: list[float], parallels: list[int]) -> 
 
 
 def test_rows_of_distinct_masses_make_small_chunks() -> None:
-    # each row its own mass and (mass, ratio): 16 + 2.6 + 0.1 = 18.7 ms a row, so a chunk
-    # reaches 500 ms at its 27th row (26 x 18.7 = 486.2, 27 x 18.7 = 504.9)
-    items = combos([0.0], [10.0], list(range(20, 120)))
+    # each row its own mass and (mass, ratio): 3.5 + 0.7 + 0.1 = 4.3 ms a row, so a chunk
+    # reaches 500 ms at its 117th row (116 x 4.3 = 498.8, 117 x 4.3 = 503.1)
+    items = combos([0.0], [10.0], list(range(20, 320)))
     parts = list(by_cost(iter(items), [0, 2]))
-    assert [len(p) for p in parts] == [27, 27, 27, 19]
+    assert [len(p) for p in parts] == [117, 117, 66]
     assert [x for p in parts for x in p] == items  # in order, none lost
 
 
 def test_rows_of_one_mass_share_its_motor_step() -> None:
-    # one mass, every row another ratio: 16 ms once, then 2.7 ms a row: 500 ms at the 180th
-    # (16 + 179 x 2.7 = 499.3, 16 + 180 x 2.7 = 502)
-    items = combos([0.0], [8 + k / 100 for k in range(400)], [30])
+    # one mass, every row another ratio: 3.5 ms once, then 0.8 ms a row: 500 ms at the 621st
+    # (3.5 + 620 x 0.8 = 499.5, 3.5 + 621 x 0.8 = 500.3)
+    items = combos([0.0], [8 + k / 1000 for k in range(1400)], [30])
     parts = list(by_cost(iter(items), [0, 2]))
-    assert [len(p) for p in parts] == [180, 180, 40]
+    assert [len(p) for p in parts] == [621, 621, 158]
 
 
 def test_other_batch_chunks_hold_batch_chunk_rows() -> None:
