@@ -18,7 +18,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 from evcalc.design import Design
 from evcalc.errors import InputError
@@ -42,13 +42,22 @@ from evcalc.spec import Spec
 
 if TYPE_CHECKING:
     from evcalc.catalogue.loader import Catalogue
+    from evcalc.catalogue.models import CellEntry, MotorEntry
     from evcalc.catalogue.supercap import SupercapEntry
     from evcalc.cycles import Cycle
     from evcalc.sizing.cycle_check import CycleCheck
     from evcalc.sizing.motor_select import MotorChoice
     from evcalc.sizing.pack import Pack
 
-__all__ = ["SIZE_STEPS", "Design", "catalogue_files", "designs_at_ratios", "run"]
+__all__ = [
+    "SIZE_STEPS",
+    "Design",
+    "FixedVehicle",
+    "catalogue_files",
+    "designs_at_ratios",
+    "fixed_vehicle",
+    "run",
+]
 
 SIZE_STEPS = ("stability", "demand", "motor", "pack", "cycle")
 _CLOSURE_ITERATIONS = 30
@@ -575,18 +584,26 @@ def _checked(design: Design, cycle: Cycle, pack: Pack | None) -> CycleCheck:
     )
 
 
-def designs_at_ratios(
-    spec: Spec, spec_file: str, ratios: Sequence[float], extra_catalogues: Sequence[Path] = ()
-) -> list[Design]:
-    """The stability, demand and motor steps of a spec that fixes its motor, at each of the
-    gear ``ratios`` (each its own design): what :func:`run` gives through the motor step at
-    each ratio, the stability and demand judged once and the motor at every ratio in one
-    pass (the batch route of a sweep). The rules are not judged."""
-    import numpy as np
+class FixedVehicle(NamedTuple):
+    """The stability and demand steps of a spec that fixes its motor, with what its motor
+    step needs: the ground every ratio of the batch route shares."""
 
+    base: Design
+    motor: MotorEntry
+    cells: dict[str, CellEntry]
+    traction: float
+    """The driven tyres' limit on the flat. [N]"""
+
+
+def fixed_vehicle(
+    spec: Spec, spec_file: str, extra_catalogues: Sequence[Path] = ()
+) -> FixedVehicle:
+    """The stability and demand steps of a spec that fixes its motor, as :func:`run` takes
+    them (the motor's mass beyond what the curb mass holds carried), judged once for every
+    ratio :func:`designs_at_ratios` is asked."""
     from evcalc.catalogue.loader import load_catalogue
     from evcalc.sizing.cycle_check import spec_cycle
-    from evcalc.sizing.motor_select import as_built, candidate_motors, choose_at
+    from evcalc.sizing.motor_select import candidate_motors
 
     _check_motor_mass(spec, spec_file)
     cycle = spec_cycle(spec, spec_file)
@@ -596,9 +613,31 @@ def designs_at_ratios(
     # the one motor's mass beyond what the curb mass holds, as the pipeline's design carries it
     carried = motor_mass_beyond(spec, motor)
     base = _stability_and_demand(spec, spec_file, steps, 0.0, cycle, carried)
-    traction = base.traction(0.0)
+    return FixedVehicle(base, motor, catalogue.cells, base.traction(0.0))
+
+
+def designs_at_ratios(
+    spec: Spec,
+    spec_file: str,
+    ratios: Sequence[float],
+    extra_catalogues: Sequence[Path] = (),
+    vehicle: FixedVehicle | None = None,
+) -> list[Design]:
+    """The stability, demand and motor steps of a spec that fixes its motor, at each of the
+    gear ``ratios`` (each its own design): what :func:`run` gives through the motor step at
+    each ratio, the stability and demand judged once (``vehicle``, :func:`fixed_vehicle` of
+    the spec, when the caller has it) and the motor at every ratio in one pass (the batch
+    route of a sweep). The rules are not judged."""
+    import numpy as np
+
+    from evcalc.sizing.motor_select import as_built, choose_at
+
+    if vehicle is None:
+        vehicle = fixed_vehicle(spec, spec_file, extra_catalogues)
+    base, motor = vehicle.base, vehicle.motor
+    cycle = base.drive_cycle
     at = np.asarray(ratios, dtype=np.float64)
-    choices = choose_at(spec, base.demand, motor, at, traction, cycle, catalogue.cells)
+    choices = choose_at(spec, base.demand, motor, at, vehicle.traction, cycle, vehicle.cells)
     # each design fixes its ratio (the batch's rows set it): analysed as built, as size does
     # for the row's spec, even where the group's spec leaves the ratio "auto"
     own = spec.model_copy(

@@ -42,6 +42,7 @@ if TYPE_CHECKING:
     from evcalc.catalogue.models import CellEntry, MotorEntry
     from evcalc.design import Design
     from evcalc.physics.cycle import Steps
+    from evcalc.pipeline import FixedVehicle
     from evcalc.sizing.cycle_check import CycleCheck
     from evcalc.sizing.pack import Pack
 
@@ -58,6 +59,9 @@ class _Group:
     motors: MotorArrays
     cells: CellArrays
     steps: Steps | None = None
+    vehicles: dict[float, FixedVehicle] = field(default_factory=dict)
+    """Per vehicle mass (the row's payload, its pack's difference included): the stability
+    and demand steps, judged once in the process for every ratio at that mass."""
     pairs: dict[tuple[float, float], Design] = field(default_factory=dict)
     packs: dict[tuple[float, float, int], _PackNeeds] = field(default_factory=dict)
     windows: dict[int, tuple[float, float, float]] = field(default_factory=dict)
@@ -157,7 +161,7 @@ def _batch_inputs(chunk: Chunk, spec: Spec) -> dict[str, list[Any]]:
 def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design]:
     """The pipeline's stability, demand and motor steps for each (payload, ratio): each
     payload's ratios in one pass."""
-    from evcalc.pipeline import designs_at_ratios
+    from evcalc.pipeline import designs_at_ratios, fixed_vehicle
 
     missing: dict[float, list[float]] = {}
     for payload, ratio in keys:
@@ -166,6 +170,7 @@ def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design
     if len(group.pairs) + sum(map(len, missing.values())) > _KEPT_PAIRS:
         group.pairs.clear()
         group.packs.clear()
+        group.vehicles.clear()
         missing = {}
         for payload, ratio in keys:
             missing.setdefault(payload, []).append(ratio)
@@ -180,7 +185,10 @@ def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design
                 "powertrain": s.powertrain.model_copy(update={"objective": "energy"}),
             }
         )
-        designs = designs_at_ratios(spec, group.spec_file, ratios, group.extra)
+        vehicle = group.vehicles.get(payload)
+        if vehicle is None:
+            vehicle = group.vehicles[payload] = fixed_vehicle(spec, group.spec_file, group.extra)
+        designs = designs_at_ratios(spec, group.spec_file, ratios, group.extra, vehicle)
         for ratio, design in zip(ratios, designs, strict=True):
             group.pairs[(payload, ratio)] = design
     return [group.pairs[key] for key in keys]
