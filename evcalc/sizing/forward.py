@@ -32,6 +32,7 @@ until the vehicle is back on the trace.
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 
 import numpy as np
 from numpy.typing import NDArray
@@ -119,45 +120,71 @@ def forward_speed(
             found = quadratics[theta] = (float(c0), float(c1), float(c2))
         return found
 
+    xs, ys = nodes.tolist(), force.tolist()
+    # np.interp's slopes on the envelope's grid, as it works them out for one speed
+    slopes = [(ys[j + 1] - ys[j]) / (xs[j + 1] - xs[j]) for j in range(len(xs) - 1)]
+    last = len(xs) - 1
+    grips = grip.tolist()
+
     def gives(mean: float, step: int, a: float) -> float:
-        motors_give = 0.0 if mean > v_limit else float(np.interp(mean, nodes, force))
-        # the tyres' grip and the torque that spins up the driveline, which never passes
-        # through their contact (as the check judges them)
-        return min(motors_give, float(grip[step]) + m_d * a)
+        """What the design gives at a mean speed with an acceleration: the peak envelope read
+        as np.interp reads it (in plain floats: this runs some fifty times a simulated
+        step), the tyres' grip and the torque that spins up the driveline, which never
+        passes through their contact (as the check judges them). [N]"""
+        if mean > v_limit:
+            motors_give = 0.0
+        else:
+            j = bisect_right(xs, mean) - 1
+            if j >= last:
+                motors_give = ys[last]
+            elif j < 0:
+                motors_give = ys[0]
+            else:
+                motors_give = slopes[j] * (mean - xs[j]) + ys[j]
+                if motors_give != motors_give:  # NaN: as np.interp, from the other end
+                    motors_give = slopes[j] * (mean - xs[j + 1]) + ys[j + 1]
+        return min(motors_give, grips[step] + m_d * a)
 
     speed = np.array(target, dtype=np.float64)
+    targets, times, grades = (
+        np.asarray(x, dtype=np.float64).tolist() for x in (target, time, grade)
+    )
+    asks = np.asarray(asked, dtype=bool).tolist()
     on_trace = True
-    for i in range(1, len(time)):
+    for i in range(1, len(times)):
         step = i - 1
-        if on_trace and not asked[step]:
+        if on_trace and not asks[step]:
             continue  # the check's own step, within every limit
-        dt = float(time[i] - time[i - 1])
+        dt = times[i] - times[i - 1]
         v = float(speed[i - 1])
-        theta = math.atan(float(grade[i]))
+        theta = math.atan(grades[i])
 
-        def excess(
+        def surplus(
             a: float,
             v: float = v,
             dt: float = dt,
             step: int = step,
             c: tuple[float, float, float] = quadratic(theta),
         ) -> float:
+            """What the design gives beyond what the step needs, with acceleration a. [N]"""
             mean = v + 0.5 * a * dt
             if mean <= 0.0:
-                return -gives(0.0, step, 0.0)  # at rest the brakes hold it
-            return m_eff * a + c[0] + mean * (c[1] + mean * c[2]) - gives(mean, step, a)
+                return gives(0.0, step, 0.0)  # at rest the brakes hold it
+            return gives(mean, step, a) - (m_eff * a + c[0] + mean * (c[1] + mean * c[2]))
 
-        a_trace = (float(target[i]) - v) / dt
-        if excess(a_trace) <= 0.0:
-            speed[i] = target[i]
+        a_trace = (targets[i] - v) / dt
+        at_trace = surplus(a_trace)
+        if at_trace >= 0.0:
+            speed[i] = targets[i]
             on_trace = True
             continue
         on_trace = False
         low = -v / dt  # stopped at the step's end
-        if excess(low) > 0.0:
+        at_low = surplus(low)
+        if at_low < 0.0:
             speed[i] = 0.0
             continue
         # where what the step needs meets what the design gives: the side where it gives it
-        a, _ = crossing(lambda x: -excess(x), low, a_trace, -excess(low), -excess(a_trace), 1e-12)
+        a, _ = crossing(surplus, low, a_trace, at_low, at_trace, 1e-12)
         speed[i] = max(v + a * dt, 0.0)
     return speed
