@@ -141,24 +141,36 @@ def ratio_interval(
 
 
 def ratio_misses(
-    motor: MotorEntry, count: int, demand: Demand, spec: Spec, ratio: float, slack: float
-) -> tuple[str, ...]:
-    """What a motor through a given ratio misses of the demand: each requirement whose ratio
-    interval (:func:`ratio_interval`'s parts) leaves that ratio out, beyond ``slack``."""
+    motor: MotorEntry,
+    count: int,
+    demand: Demand,
+    spec: Spec,
+    ratios: Sequence[float],
+    slack: float,
+) -> list[tuple[str, ...]]:
+    """What a motor through each of the given ratios misses of the demand: each requirement
+    whose ratio interval (:func:`ratio_interval`'s parts, worked out once for them all)
+    leaves that ratio out, beyond ``slack``."""
     limits = _ratio_limits(motor, count, demand, spec)
     if isinstance(limits, str):
-        return (limits,)
-    # requirements that bound the ratio at the same figure are said together
-    bounds: dict[tuple[str, str], list[str]] = {}
-    for lo, hi, what in limits:
-        if ratio < lo * (1 - slack):
-            bounds.setdefault(("at least", f"{lo:.4g}"), []).append(what)
-        elif ratio > hi * (1 + slack):
-            bounds.setdefault(("at most", f"{hi:.4g}"), []).append(what)
-    return tuple(
-        f"{', '.join(whats)} need{'s' if len(whats) == 1 else ''} a ratio of {sense} {bound}"
-        for (sense, bound), whats in bounds.items()
-    )
+        return [(limits,)] * len(ratios)
+    out = []
+    for ratio in ratios:
+        # requirements that bound the ratio at the same figure are said together
+        bounds: dict[tuple[str, str], list[str]] = {}
+        for lo, hi, what in limits:
+            if ratio < lo * (1 - slack):
+                bounds.setdefault(("at least", f"{lo:.4g}"), []).append(what)
+            elif ratio > hi * (1 + slack):
+                bounds.setdefault(("at most", f"{hi:.4g}"), []).append(what)
+        out.append(
+            tuple(
+                f"{', '.join(whats)} need{'s' if len(whats) == 1 else ''} a ratio of {sense} "
+                f"{bound}"
+                for (sense, bound), whats in bounds.items()
+            )
+        )
+    return out
 
 
 def allowed_ratios(motor: MotorEntry, spec: Spec) -> tuple[float, float]:

@@ -513,22 +513,21 @@ def as_built(
     if not rejected:
         return choices
     motor = choices[rejected[0]].candidates[0].motor
+    at = [float(ratios[k]) for k in rejected]
     demands: list[CycleDemand | None] = [None] * len(rejected)
     if cycle is not None:
         from evcalc.sizing.cycle_check import cycle_demands
 
-        at = [float(ratios[k]) for k in rejected]
         found, _ = cycle_demands(spec, cycle, demand.mass, [motor] * len(at), at, count)
         demands = list(found)
     window = _interval(motor, count, spec, demand)
+    if isinstance(window, Candidate):
+        missed: list[tuple[str, ...]] = [(window.reason,)] * len(at)
+    else:
+        missed = ratio_misses(motor, count, demand, spec, at, RATIO_TOLERANCE)
     out = list(choices)
-    for k, cycle_demand in zip(rejected, demands, strict=True):
+    for k, ratio, misses, cycle_demand in zip(rejected, at, missed, demands, strict=True):
         c = choices[k]
-        ratio = float(ratios[k])
-        if isinstance(window, Candidate):
-            misses: tuple[str, ...] = (window.reason,)
-        else:
-            misses = ratio_misses(motor, count, demand, spec, ratio, RATIO_TOLERANCE)
         gear = c.candidates[0]
         out[k] = c._replace(
             motor=motor,
