@@ -429,7 +429,12 @@ def _pack_columns(
         group.steps = steps(cycle.time, cycle.speed, cycle.grade)
     demand_masses = [p.demand.mass for p in designed]
     # each pair's tyre limit at the cycle's grades, a row per design
-    grips = [tyre_grip(group.steps.grade, p.traction) for p in designed]
+    # (the tyres' limit is the vehicle's: the pairs of one mass share it)
+    by_mass: dict[float, NDArray[np.float64]] = {}
+    for p in designed:
+        if p.demand.mass.total not in by_mass:
+            by_mass[p.demand.mass.total] = tyre_grip(group.steps.grade, p.traction)
+    grips = [by_mass[p.demand.mass.total] for p in designed]
     grip = np.concatenate([grips[u] for u in pair_rows.tolist()])
     designs = design_batch(
         spec,
