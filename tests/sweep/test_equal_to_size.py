@@ -379,3 +379,51 @@ def test_a_varied_ratio_outside_the_interval_is_analysed_as_built_as_size_does(
         name = f"r{row['design']}"
         check_row(row, size_figures(write_spec(tmp_path, name, values)))
     assert "as built" in rows[0]["reasons"] and rows[0]["range_km"]
+
+
+def test_many_vehicle_masses_in_one_chunk_as_size_does(tmp_path: Path) -> None:
+    # payload x parallel count: four vehicle masses in one batch chunk, each at a ratio the
+    # motor follows the cycle through and one beyond its speed on the cycle's fastest part
+    # (driven by the forward simulation); every row what size gives for the row's spec
+    base = size_figures(CITY_CAR)
+    out = tmp_path / "rows.csv"
+    code, _, err = invoke(
+        "sweep",
+        str(CITY_CAR),
+        "--fix-sized",
+        "--vary",
+        "vehicle.payload=0 kg,150 kg",
+        "--vary",
+        "powertrain.gear_ratio=9.5,11.5",
+        "--vary",
+        "battery.parallel=24,36",
+        "--workers",
+        "1",
+        "-o",
+        str(out),
+    )
+    assert code in (0, 1), err
+    rows = read_rows(out)
+    assert [r["evaluated_by"] for r in rows] == ["batch"] * 8
+    for row in rows:
+        values = {
+            "vehicle.payload": row["vehicle.payload"],
+            "powertrain.motor": f'"{base["motor"]}"',
+            "powertrain.gear_ratio": row["powertrain.gear_ratio"],
+            "battery.cell": f'"{base["cell"]}"',
+            "battery.series": str(base["series"]),
+            "battery.parallel": row["battery.parallel"],
+            "battery.curb_pack_mass": repr(base["pack_mass_kg"]),
+        }
+        check_row(row, size_figures(write_spec(tmp_path, f"m{row['design']}", values)))
+    masses = {(r["vehicle.payload"], r["battery.parallel"]): float(r["mass_kg"]) for r in rows}
+    assert len(set(masses.values())) == 4
+    # 12 more strings weigh 12/parallel of the pack more, the payload its own 150 kg
+    pack = {int(r["battery.parallel"]): float(r["pack_mass_kg"]) for r in rows}
+    assert pack[36] == pytest.approx(pack[24] * 36 / 24, rel=1e-12)
+    light = masses[(rows[0]["vehicle.payload"], "24")]
+    assert masses[(rows[0]["vehicle.payload"], "36")] == pytest.approx(
+        light + pack[36] - pack[24], rel=1e-12
+    )
+    driven = [r for r in rows if float(r["gear_ratio"]) == 11.5]
+    assert driven and all("cannot follow" in r["reasons"] for r in driven)
