@@ -46,7 +46,7 @@ if TYPE_CHECKING:
     from evcalc.catalogue.supercap import SupercapEntry
     from evcalc.cycles import Cycle
     from evcalc.sizing.cycle_check import CycleCheck
-    from evcalc.sizing.motor_select import MotorChoice
+    from evcalc.sizing.motor_select import Drive, MotorChoice
     from evcalc.sizing.pack import Pack
 
 __all__ = [
@@ -622,12 +622,14 @@ def designs_at_ratios(
     ratios: Sequence[float],
     extra_catalogues: Sequence[Path] = (),
     vehicle: FixedVehicle | None = None,
+    drive: Drive | None = None,
 ) -> list[Design]:
     """The stability, demand and motor steps of a spec that fixes its motor, at each of the
     gear ``ratios`` (each its own design): what :func:`run` gives through the motor step at
     each ratio, the stability and demand judged once (``vehicle``, :func:`fixed_vehicle` of
     the spec, when the caller has it) and the motor at every ratio in one pass (the batch
-    route of a sweep). The rules are not judged."""
+    route of a sweep; ``drive``: the ratios driven over the cycle already, with other
+    vehicles', :func:`evcalc.sizing.motor_select.drives`). The rules are not judged."""
     import numpy as np
 
     from evcalc.sizing.motor_select import as_built, choose_at
@@ -637,13 +639,13 @@ def designs_at_ratios(
     base, motor = vehicle.base, vehicle.motor
     cycle = base.drive_cycle
     at = np.asarray(ratios, dtype=np.float64)
-    choices = choose_at(spec, base.demand, motor, at, vehicle.traction, cycle, vehicle.cells)
+    choices = choose_at(spec, base.demand, motor, at, vehicle.traction, cycle, vehicle.cells, drive)
     # each design fixes its ratio (the batch's rows set it): analysed as built, as size does
     # for the row's spec, even where the group's spec leaves the ratio "auto"
     own = spec.model_copy(
         update={"powertrain": spec.powertrain.model_copy(update={"gear_ratio": float(at[0])})}
     )
-    choices = as_built(own, base.demand, choices, at, cycle)
+    choices = as_built(own, base.demand, choices, at, cycle, drive)
     designs = [
         replace(
             base,

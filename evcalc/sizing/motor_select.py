@@ -18,9 +18,11 @@ The ratios that pass form the interval [gear_min, gear_max] reported per motor.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
+from numpy.typing import NDArray
 
 from evcalc.catalogue.loader import Catalogue
 from evcalc.catalogue.models import CellEntry, MotorEntry
@@ -322,13 +324,15 @@ def choose_at(
     traction_force: float,
     cycle: Cycle | None = None,
     cells: dict[str, CellEntry] | None = None,
+    drive: Drive | None = None,
 ) -> list[MotorChoice]:
     """One motor at each of the fixed ``ratios``, each its own design: judged, driven over
-    the cycle (all the ratios in one batch) and chosen as :func:`choose_motor` chooses."""
+    the cycle (all the ratios in one batch, or ``drive``'s: :func:`drives`) and chosen as
+    :func:`choose_motor` chooses."""
     count = spec.powertrain.motor_count
     candidates = judge_at(motor, count, spec, demand, traction_force, ratios)
     if cycle is not None:
-        candidates = _on_the_cycle(spec, demand, candidates, cycle, apart=True)
+        candidates = _on_the_cycle(spec, demand, candidates, cycle, apart=True, drive=drive)
     if cells is not None and objective_of(spec).pack_per_motor:
         candidates = [_with_pack(spec, demand, c, cells) if c.feasible else c for c in candidates]
     return [_choice(spec, demand, [c]) for c in candidates]
@@ -387,13 +391,71 @@ def _choice(spec: Spec, demand: Demand, candidates: list[Candidate]) -> MotorCho
 _CYCLE_RATIOS = 5  # ratios per motor driven over the cycle
 
 
+Drive = Callable[
+    [Sequence[MotorEntry], Sequence[float]], tuple[list["CycleDemand"], NDArray[np.intp]]
+]
+"""Motors at ratios driven over the cycle without a pack (:func:`evcalc.sizing.cycle_check.
+cycle_demands` of the vehicle): what each asks of the pack terminals and how many steps break
+the motor's own limits."""
+
+
+def cycle_masses(spec: Spec, demand: Demand, motors: Sequence[MotorEntry]) -> list[MassBreakdown]:
+    """The vehicle's mass with each motor driven over the cycle: each candidate's own motors'
+    mass beyond the curb mass's where the spec states the motor the curb mass holds, else the
+    demand's."""
+    if curb_motor_mass(spec) is None:
+        return [demand.mass] * len(motors)
+    pack, bank = demand.mass.pack, demand.mass.bank
+    return [mass_breakdown(spec, pack, motor_mass_beyond(spec, m), bank) for m in motors]
+
+
+def drives(
+    spec: Spec, cycle: Cycle, vehicles: Sequence[tuple[Demand, MotorEntry, Sequence[float]]]
+) -> list[Drive]:
+    """For each vehicle (its demand, its one motor and the ratios it is asked at) what
+    :func:`choose_at` and :func:`as_built` drive over the cycle, every (vehicle, ratio) pair
+    of them all in one batch: a vehicle's :data:`Drive` gives the pairs it was asked for."""
+    from evcalc.sizing.cycle_check import cycle_demands
+
+    masses: list[MassBreakdown] = []
+    motors: list[MotorEntry] = []
+    ratios: list[float] = []
+    for demand, motor, at in vehicles:
+        masses += cycle_masses(spec, demand, [motor] * len(at))
+        motors += [motor] * len(at)
+        ratios += [float(r) for r in at]
+    found, bad = cycle_demands(spec, cycle, masses, motors, ratios, spec.powertrain.motor_count)
+    out: list[Drive] = []
+    first = 0
+    for _, motor, at in vehicles:
+        row = {(motor.id, float(r)): first + k for k, r in enumerate(at)}
+        first += len(at)
+
+        def drive(
+            asked: Sequence[MotorEntry],
+            at: Sequence[float],
+            row: dict[tuple[str, float], int] = row,
+        ) -> tuple[list[CycleDemand], NDArray[np.intp]]:
+            picked = [row[(m.id, float(r))] for m, r in zip(asked, at, strict=True)]
+            return [found[k] for k in picked], bad[np.asarray(picked, dtype=np.intp)]
+
+        out.append(drive)
+    return out
+
+
 def _on_the_cycle(
-    spec: Spec, demand: Demand, candidates: list[Candidate], cycle: Cycle, apart: bool = False
+    spec: Spec,
+    demand: Demand,
+    candidates: list[Candidate],
+    cycle: Cycle,
+    apart: bool = False,
+    drive: Drive | None = None,
 ) -> list[Candidate]:
     """Drive every feasible candidate over the cycle at a few ratios (one batch); keep the
     ratio with the least energy at the pack terminals among those that follow the cycle.
     ``apart``: each candidate is a design of its own (one motor at several fixed ratios),
-    rejected for the cycle only as it would be alone."""
+    rejected for the cycle only as it would be alone. ``drive``: the pairs driven already
+    (:func:`drives`)."""
     from evcalc.sizing.cycle_check import cycle_demands
 
     pairs: list[tuple[int, float]] = []
@@ -409,22 +471,13 @@ def _on_the_cycle(
     if not pairs:
         return candidates
     count = spec.powertrain.motor_count
-    mass: MassBreakdown | list[MassBreakdown] = demand.mass
-    if curb_motor_mass(spec) is not None:
+    motors = [candidates[i].motor for i, _ in pairs]
+    if drive is None:
         # each candidate drives the cycle with its own motors' mass beyond the curb mass's
-        pack, bank = demand.mass.pack, demand.mass.bank
-        mass = [
-            mass_breakdown(spec, pack, motor_mass_beyond(spec, candidates[i].motor), bank)
-            for i, _ in pairs
-        ]
-    demands, bad = cycle_demands(
-        spec,
-        cycle,
-        mass,
-        [candidates[i].motor for i, _ in pairs],
-        [r for _, r in pairs],
-        count,
-    )
+        mass = cycle_masses(spec, demand, motors)
+        demands, bad = cycle_demands(spec, cycle, mass, motors, [r for _, r in pairs], count)
+    else:
+        demands, bad = drive(motors, [r for _, r in pairs])
     out = list(candidates)
     # When no candidate follows the cycle (or the spec names the motor), none is rejected for
     # it: each keeps its ratio with the fewest violating steps, and the cycle step reports
@@ -500,6 +553,7 @@ def as_built(
     choices: list[MotorChoice],
     ratios: Array,
     cycle: Cycle | None,
+    drive: Drive | None = None,
 ) -> list[MotorChoice]:
     """The spec's own motor at each of its own ``ratios`` where the motor step rejects it:
     a design to analyse, not only to size (its pack is sized or judged and it is driven over
@@ -518,7 +572,10 @@ def as_built(
     if cycle is not None:
         from evcalc.sizing.cycle_check import cycle_demands
 
-        found, _ = cycle_demands(spec, cycle, demand.mass, [motor] * len(at), at, count)
+        if drive is None:
+            found, _ = cycle_demands(spec, cycle, demand.mass, [motor] * len(at), at, count)
+        else:
+            found, _ = drive([motor] * len(at), at)
         demands = list(found)
     window = _interval(motor, count, spec, demand)
     if isinstance(window, Candidate):

@@ -2,8 +2,10 @@
 both counts) and that differ only in payload, ratio, series and parallel count, judged by the
 pipeline's steps over batches of designs, each row what ``evcalc size`` gives for its design:
 
-- per distinct payload (the vehicle's mass): the stability and demand steps once, and the
-  motor step at every ratio of the chunk in one pass (:func:`evcalc.pipeline.designs_at_ratios`);
+- per distinct payload (the vehicle's mass, its pack's difference included): the stability
+  and demand steps once in the process, and the motor step at every ratio of the chunk, the
+  chunk's (mass, ratio) pairs driven over the cycle in one batch
+  (:func:`evcalc.pipeline.designs_at_ratios`, :func:`evcalc.sizing.motor_select.drives`);
 - per distinct (payload, ratio, series): the pack's needs (energy, peak and regen current)
   by :func:`evcalc.sizing.pack.size_pack`; each design's parallel count is judged against them
   with the pack step's own findings (:mod:`evcalc.sizing.pack`);
@@ -162,6 +164,7 @@ def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design
     """The pipeline's stability, demand and motor steps for each (payload, ratio): each
     payload's ratios in one pass."""
     from evcalc.pipeline import designs_at_ratios, fixed_vehicle
+    from evcalc.sizing.motor_select import drives
 
     missing: dict[float, list[float]] = {}
     for payload, ratio in keys:
@@ -175,8 +178,8 @@ def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design
         for payload, ratio in keys:
             missing.setdefault(payload, []).append(ratio)
     s = group.spec
+    vehicles: list[tuple[Spec, FixedVehicle, list[float]]] = []
     for payload, ratios in missing.items():
-        ratios = list(dict.fromkeys(ratios))
         # the motor step judged on energy, as in a pipeline run with this motor fixed: the
         # pack (and with it mass or cost) follows from the fixed cell and counts
         spec = s.model_copy(
@@ -188,8 +191,16 @@ def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design
         vehicle = group.vehicles.get(payload)
         if vehicle is None:
             vehicle = group.vehicles[payload] = fixed_vehicle(spec, group.spec_file, group.extra)
-        designs = designs_at_ratios(spec, group.spec_file, ratios, group.extra, vehicle)
-        for ratio, design in zip(ratios, designs, strict=True):
+        vehicles.append((spec, vehicle, list(dict.fromkeys(ratios))))
+    if not vehicles:
+        return [group.pairs[key] for key in keys]
+    # every (mass, ratio) pair of the chunk driven over the cycle in one batch
+    cycle = vehicles[0][1].base.drive_cycle
+    assert cycle is not None  # a fixed vehicle is judged on its spec's cycle
+    driving = drives(vehicles[0][0], cycle, [(v.base.demand, v.motor, at) for _, v, at in vehicles])
+    for payload, (spec, vehicle, asked), drive in zip(missing, vehicles, driving, strict=True):
+        designs = designs_at_ratios(spec, group.spec_file, asked, vehicle=vehicle, drive=drive)
+        for ratio, design in zip(asked, designs, strict=True):
             group.pairs[(payload, ratio)] = design
     return [group.pairs[key] for key in keys]
 
