@@ -2,8 +2,10 @@
 both counts) and that differ only in payload, ratio, series and parallel count, judged by the
 pipeline's steps over batches of designs, each row what ``evcalc size`` gives for its design:
 
-- per distinct payload (the vehicle's mass): the stability and demand steps once, and the
-  motor step at every ratio of the chunk in one pass (:func:`evcalc.pipeline.designs_at_ratios`);
+- per distinct payload (the vehicle's mass, its pack's difference included): the stability
+  and demand steps once in the process, and the motor step at every ratio of the chunk, the
+  chunk's (mass, ratio) pairs driven over the cycle in one batch
+  (:func:`evcalc.pipeline.designs_at_ratios`, :func:`evcalc.sizing.motor_select.drives`);
 - per distinct (payload, ratio, series): the pack's needs (energy, peak and regen current)
   by :func:`evcalc.sizing.pack.size_pack`; each design's parallel count is judged against them
   with the pack step's own findings (:mod:`evcalc.sizing.pack`);
@@ -42,6 +44,7 @@ if TYPE_CHECKING:
     from evcalc.catalogue.models import CellEntry, MotorEntry
     from evcalc.design import Design
     from evcalc.physics.cycle import Steps
+    from evcalc.pipeline import FixedVehicle
     from evcalc.sizing.cycle_check import CycleCheck
     from evcalc.sizing.pack import Pack
 
@@ -58,6 +61,9 @@ class _Group:
     motors: MotorArrays
     cells: CellArrays
     steps: Steps | None = None
+    vehicles: dict[float, FixedVehicle] = field(default_factory=dict)
+    """Per vehicle mass (the row's payload, its pack's difference included): the stability
+    and demand steps, judged once in the process for every ratio at that mass."""
     pairs: dict[tuple[float, float], Design] = field(default_factory=dict)
     packs: dict[tuple[float, float, int], _PackNeeds] = field(default_factory=dict)
     windows: dict[int, tuple[float, float, float]] = field(default_factory=dict)
@@ -157,7 +163,8 @@ def _batch_inputs(chunk: Chunk, spec: Spec) -> dict[str, list[Any]]:
 def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design]:
     """The pipeline's stability, demand and motor steps for each (payload, ratio): each
     payload's ratios in one pass."""
-    from evcalc.pipeline import designs_at_ratios
+    from evcalc.pipeline import designs_at_ratios, fixed_vehicle
+    from evcalc.sizing.motor_select import drives
 
     missing: dict[float, list[float]] = {}
     for payload, ratio in keys:
@@ -166,12 +173,13 @@ def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design
     if len(group.pairs) + sum(map(len, missing.values())) > _KEPT_PAIRS:
         group.pairs.clear()
         group.packs.clear()
+        group.vehicles.clear()
         missing = {}
         for payload, ratio in keys:
             missing.setdefault(payload, []).append(ratio)
     s = group.spec
+    vehicles: list[tuple[Spec, FixedVehicle, list[float]]] = []
     for payload, ratios in missing.items():
-        ratios = list(dict.fromkeys(ratios))
         # the motor step judged on energy, as in a pipeline run with this motor fixed: the
         # pack (and with it mass or cost) follows from the fixed cell and counts
         spec = s.model_copy(
@@ -180,8 +188,19 @@ def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design
                 "powertrain": s.powertrain.model_copy(update={"objective": "energy"}),
             }
         )
-        designs = designs_at_ratios(spec, group.spec_file, ratios, group.extra)
-        for ratio, design in zip(ratios, designs, strict=True):
+        vehicle = group.vehicles.get(payload)
+        if vehicle is None:
+            vehicle = group.vehicles[payload] = fixed_vehicle(spec, group.spec_file, group.extra)
+        vehicles.append((spec, vehicle, list(dict.fromkeys(ratios))))
+    if not vehicles:
+        return [group.pairs[key] for key in keys]
+    # every (mass, ratio) pair of the chunk driven over the cycle in one batch
+    cycle = vehicles[0][1].base.drive_cycle
+    assert cycle is not None  # a fixed vehicle is judged on its spec's cycle
+    driving = drives(vehicles[0][0], cycle, [(v.base.demand, v.motor, at) for _, v, at in vehicles])
+    for payload, (spec, vehicle, asked), drive in zip(missing, vehicles, driving, strict=True):
+        designs = designs_at_ratios(spec, group.spec_file, asked, vehicle=vehicle, drive=drive)
+        for ratio, design in zip(asked, designs, strict=True):
             group.pairs[(payload, ratio)] = design
     return [group.pairs[key] for key in keys]
 
@@ -421,7 +440,12 @@ def _pack_columns(
         group.steps = steps(cycle.time, cycle.speed, cycle.grade)
     demand_masses = [p.demand.mass for p in designed]
     # each pair's tyre limit at the cycle's grades, a row per design
-    grips = [tyre_grip(group.steps.grade, p.traction) for p in designed]
+    # (the tyres' limit is the vehicle's: the pairs of one mass share it)
+    by_mass: dict[float, NDArray[np.float64]] = {}
+    for p in designed:
+        if p.demand.mass.total not in by_mass:
+            by_mass[p.demand.mass.total] = tyre_grip(group.steps.grade, p.traction)
+    grips = [by_mass[p.demand.mass.total] for p in designed]
     grip = np.concatenate([grips[u] for u in pair_rows.tolist()])
     designs = design_batch(
         spec,

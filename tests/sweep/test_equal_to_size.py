@@ -79,10 +79,13 @@ def test_sizing_keys_go_through_the_pipeline_as_size_does(tmp_path: Path) -> Non
     assert code == 0, err
     rows = read_rows(out)
     assert len(rows) == 6
+    # the curb mass holds the base spec's own pack, as size sizes it: each row carries the
+    # difference of its pack, as size does with that pack stated (battery.curb_pack_mass)
+    held = size_figures(CITY_CAR)["pack_mass_kg"]
+    assert isinstance(held, float)
     for i, (cell, distance) in enumerate((c, r) for c in cells for r in ranges):
-        spec = write_spec(
-            tmp_path, f"s{i}", {"battery.cell": f'"{cell}"', "requirements.range": f'"{distance}"'}
-        )
+        values = {"battery.cell": f'"{cell}"', "requirements.range": f'"{distance}"'}
+        spec = write_spec(tmp_path, f"s{i}", values | {"battery.curb_pack_mass": repr(held)})
         assert rows[i]["design"] == str(i)
         assert rows[i]["battery.cell"] == cell
         assert rows[i]["evaluated_by"] == "pipeline"
@@ -114,7 +117,7 @@ def test_a_fixed_design_goes_through_the_batch_as_size_does(tmp_path: Path, work
         spec = write_spec(
             tmp_path,
             f"s{i}",
-            FIXED | {"powertrain.gear_ratio": ratio, "battery.parallel": parallel},
+            FIXED | HELD | {"powertrain.gear_ratio": ratio, "battery.parallel": parallel},
         )
         expected = size_figures(spec)
         check_row(rows[i], expected)
@@ -144,7 +147,9 @@ def test_payload_and_series_in_the_batch_as_size_does(tmp_path: Path) -> None:
         (w, s) for w in ("0 kg", "350 kg", "700 kg") for s in ("96", "104")
     ):
         spec = write_spec(
-            tmp_path, f"s{i}", FIXED | {"vehicle.payload": f'"{payload}"', "battery.series": series}
+            tmp_path,
+            f"s{i}",
+            FIXED | HELD | {"vehicle.payload": f'"{payload}"', "battery.series": series},
         )
         check_row(rows[i], size_figures(spec))
 
@@ -229,7 +234,7 @@ def test_infeasible_designs_in_the_batch_give_size_s_reasons(tmp_path: Path) -> 
         spec = write_spec(
             tmp_path,
             f"s{i}",
-            FIXED | {"powertrain.gear_ratio": ratio, "battery.parallel": parallel},
+            FIXED | HELD | {"powertrain.gear_ratio": ratio, "battery.parallel": parallel},
         )
         code, out, err = invoke("size", str(spec), "--json")
         assert code in (0, 1), err
@@ -281,7 +286,7 @@ def test_a_batch_on_us06_gives_size_s_traction_runs(tmp_path: Path) -> None:
     rows = read_rows(out)
     assert [r["evaluated_by"] for r in rows] == ["batch", "batch"]
     for row, parallel in zip(rows, ["30", "40"], strict=True):
-        spec = write_spec(tmp_path, f"p{parallel}", us06 | {"battery.parallel": parallel})
+        spec = write_spec(tmp_path, f"p{parallel}", us06 | HELD | {"battery.parallel": parallel})
         code, stdout, err = invoke("size", str(spec), "--json")
         assert code == 1, err
         expected = json.loads(stdout)
@@ -327,9 +332,98 @@ def test_a_coastdown_spec_in_the_batch_as_size_does(tmp_path: Path) -> None:
     ):
         spec = tmp_path / f"s{i}.toml"
         spec.write_text(
-            spec_text({"vehicle.payload": f'"{payload}"', "battery.parallel": parallel}, base)
+            spec_text(
+                HELD | {"vehicle.payload": f'"{payload}"', "battery.parallel": parallel}, base
+            )
         )
         check_row(rows[i], size_figures(spec))
     # more payload, more rolling resistance: the energy per km rises with it
     per_km = [float(r["energy_wh_per_km"]) for r in rows[::2]]
     assert per_km[0] < per_km[1] < per_km[2]
+
+
+def test_a_varied_ratio_outside_the_interval_is_analysed_as_built_as_size_does(
+    tmp_path: Path,
+) -> None:
+    # --fix-sized leaves the varied ratio "auto" in the group's spec; each row fixes it, so a
+    # ratio the motor step rejects (8, below the sized car's interval) is the design as built,
+    # its pack judged and the cycle driven, as size gives it for the row's spec (the batch
+    # said "no catalogue motor meets the demand", with no pack and no range)
+    base = size_figures(CITY_CAR)
+    out = tmp_path / "rows.csv"
+    code, _, err = invoke(
+        "sweep",
+        str(CITY_CAR),
+        "--fix-sized",
+        "--vary",
+        "powertrain.gear_ratio=8,10",
+        "--vary",
+        "battery.parallel=28,30",
+        "--workers",
+        "1",
+        "-o",
+        str(out),
+    )
+    assert code in (0, 1), err
+    rows = read_rows(out)
+    assert [r["evaluated_by"] for r in rows] == ["batch"] * 4
+    for row in rows:
+        values = {
+            "powertrain.motor": f'"{base["motor"]}"',
+            "powertrain.gear_ratio": row["powertrain.gear_ratio"],
+            "battery.cell": f'"{base["cell"]}"',
+            "battery.series": str(base["series"]),
+            "battery.parallel": row["battery.parallel"],
+            "battery.curb_pack_mass": repr(base["pack_mass_kg"]),
+        }
+        name = f"r{row['design']}"
+        check_row(row, size_figures(write_spec(tmp_path, name, values)))
+    assert "as built" in rows[0]["reasons"] and rows[0]["range_km"]
+
+
+def test_many_vehicle_masses_in_one_chunk_as_size_does(tmp_path: Path) -> None:
+    # payload x parallel count: four vehicle masses in one batch chunk, each at a ratio the
+    # motor follows the cycle through and one beyond its speed on the cycle's fastest part
+    # (driven by the forward simulation); every row what size gives for the row's spec
+    base = size_figures(CITY_CAR)
+    out = tmp_path / "rows.csv"
+    code, _, err = invoke(
+        "sweep",
+        str(CITY_CAR),
+        "--fix-sized",
+        "--vary",
+        "vehicle.payload=0 kg,150 kg",
+        "--vary",
+        "powertrain.gear_ratio=9.5,11.5",
+        "--vary",
+        "battery.parallel=24,36",
+        "--workers",
+        "1",
+        "-o",
+        str(out),
+    )
+    assert code in (0, 1), err
+    rows = read_rows(out)
+    assert [r["evaluated_by"] for r in rows] == ["batch"] * 8
+    for row in rows:
+        values = {
+            "vehicle.payload": row["vehicle.payload"],
+            "powertrain.motor": f'"{base["motor"]}"',
+            "powertrain.gear_ratio": row["powertrain.gear_ratio"],
+            "battery.cell": f'"{base["cell"]}"',
+            "battery.series": str(base["series"]),
+            "battery.parallel": row["battery.parallel"],
+            "battery.curb_pack_mass": repr(base["pack_mass_kg"]),
+        }
+        check_row(row, size_figures(write_spec(tmp_path, f"m{row['design']}", values)))
+    masses = {(r["vehicle.payload"], r["battery.parallel"]): float(r["mass_kg"]) for r in rows}
+    assert len(set(masses.values())) == 4
+    # 12 more strings weigh 12/parallel of the pack more, the payload its own 150 kg
+    pack = {int(r["battery.parallel"]): float(r["pack_mass_kg"]) for r in rows}
+    assert pack[36] == pytest.approx(pack[24] * 36 / 24, rel=1e-12)
+    light = masses[(rows[0]["vehicle.payload"], "24")]
+    assert masses[(rows[0]["vehicle.payload"], "36")] == pytest.approx(
+        light + pack[36] - pack[24], rel=1e-12
+    )
+    driven = [r for r in rows if float(r["gear_ratio"]) == 11.5]
+    assert driven and all("cannot follow" in r["reasons"] for r in driven)
