@@ -596,11 +596,12 @@ class FixedVehicle(NamedTuple):
 
 
 def fixed_vehicle(
-    spec: Spec, spec_file: str, extra_catalogues: Sequence[Path] = ()
+    spec: Spec, spec_file: str, extra_catalogues: Sequence[Path] = (), pack_mass: float = 0.0
 ) -> FixedVehicle:
     """The stability and demand steps of a spec that fixes its motor, as :func:`run` takes
-    them (the motor's mass beyond what the curb mass holds carried), judged once for every
-    ratio :func:`designs_at_ratios` is asked."""
+    them (the motor's mass beyond what the curb mass holds carried, and ``pack_mass``, the
+    pack's beyond it, as the pack step's mass closure carries a fixed pack's), judged once
+    for every ratio :func:`designs_at_ratios` is asked. [kg]"""
     from evcalc.catalogue.loader import load_catalogue
     from evcalc.sizing.cycle_check import spec_cycle
     from evcalc.sizing.motor_select import candidate_motors
@@ -612,7 +613,7 @@ def fixed_vehicle(
     (motor,) = candidate_motors(spec, catalogue, spec_file).values()
     # the one motor's mass beyond what the curb mass holds, as the pipeline's design carries it
     carried = motor_mass_beyond(spec, motor)
-    base = _stability_and_demand(spec, spec_file, steps, 0.0, cycle, carried)
+    base = _stability_and_demand(spec, spec_file, steps, pack_mass, cycle, carried)
     return FixedVehicle(base, motor, catalogue.cells, base.traction(0.0))
 
 

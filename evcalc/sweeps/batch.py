@@ -49,6 +49,10 @@ if TYPE_CHECKING:
     from evcalc.sizing.pack import Pack
 
 
+_Mass = tuple[float, float]
+"""A batch row's vehicle: its payload and its pack's mass beyond the curb mass's. [kg]"""
+
+
 @dataclass
 class _Group:
     """What every batch chunk of one group shares, kept per process."""
@@ -61,11 +65,11 @@ class _Group:
     motors: MotorArrays
     cells: CellArrays
     steps: Steps | None = None
-    vehicles: dict[float, FixedVehicle] = field(default_factory=dict)
+    vehicles: dict[_Mass, FixedVehicle] = field(default_factory=dict)
     """Per vehicle mass (the row's payload, its pack's difference included): the stability
     and demand steps, judged once in the process for every ratio at that mass."""
-    pairs: dict[tuple[float, float], Design] = field(default_factory=dict)
-    packs: dict[tuple[float, float, int], _PackNeeds] = field(default_factory=dict)
+    pairs: dict[tuple[_Mass, float], Design] = field(default_factory=dict)
+    packs: dict[tuple[_Mass, float, int], _PackNeeds] = field(default_factory=dict)
     windows: dict[int, tuple[float, float, float]] = field(default_factory=dict)
 
 
@@ -160,26 +164,27 @@ def _batch_inputs(chunk: Chunk, spec: Spec) -> dict[str, list[Any]]:
     return out
 
 
-def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design]:
-    """The pipeline's stability, demand and motor steps for each (payload, ratio): each
-    payload's ratios in one pass."""
+def _pair_designs(group: _Group, keys: list[tuple[_Mass, float]]) -> list[Design]:
+    """The pipeline's stability, demand and motor steps for each (vehicle, ratio), a vehicle
+    its payload and its pack's mass beyond the curb mass's: each vehicle's ratios in one
+    pass."""
     from evcalc.pipeline import designs_at_ratios, fixed_vehicle
     from evcalc.sizing.motor_select import drives
 
-    missing: dict[float, list[float]] = {}
-    for payload, ratio in keys:
-        if (payload, ratio) not in group.pairs:
-            missing.setdefault(payload, []).append(ratio)
+    missing: dict[_Mass, list[float]] = {}
+    for mass, ratio in keys:
+        if (mass, ratio) not in group.pairs:
+            missing.setdefault(mass, []).append(ratio)
     if len(group.pairs) + sum(map(len, missing.values())) > _KEPT_PAIRS:
         group.pairs.clear()
         group.packs.clear()
         group.vehicles.clear()
         missing = {}
-        for payload, ratio in keys:
-            missing.setdefault(payload, []).append(ratio)
+        for mass, ratio in keys:
+            missing.setdefault(mass, []).append(ratio)
     s = group.spec
     vehicles: list[tuple[Spec, FixedVehicle, list[float]]] = []
-    for payload, ratios in missing.items():
+    for (payload, beyond), ratios in missing.items():
         # the motor step judged on energy, as in a pipeline run with this motor fixed: the
         # pack (and with it mass or cost) follows from the fixed cell and counts
         spec = s.model_copy(
@@ -188,9 +193,10 @@ def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design
                 "powertrain": s.powertrain.model_copy(update={"objective": "energy"}),
             }
         )
-        vehicle = group.vehicles.get(payload)
+        vehicle = group.vehicles.get((payload, beyond))
         if vehicle is None:
-            vehicle = group.vehicles[payload] = fixed_vehicle(spec, group.spec_file, group.extra)
+            vehicle = fixed_vehicle(spec, group.spec_file, group.extra, beyond)
+            group.vehicles[(payload, beyond)] = vehicle
         vehicles.append((spec, vehicle, list(dict.fromkeys(ratios))))
     if not vehicles:
         return [group.pairs[key] for key in keys]
@@ -198,14 +204,14 @@ def _pair_designs(group: _Group, keys: list[tuple[float, float]]) -> list[Design
     cycle = vehicles[0][1].base.drive_cycle
     assert cycle is not None  # a fixed vehicle is judged on its spec's cycle
     driving = drives(vehicles[0][0], cycle, [(v.base.demand, v.motor, at) for _, v, at in vehicles])
-    for payload, (spec, vehicle, asked), drive in zip(missing, vehicles, driving, strict=True):
+    for mass, (spec, vehicle, asked), drive in zip(missing, vehicles, driving, strict=True):
         designs = designs_at_ratios(spec, group.spec_file, asked, vehicle=vehicle, drive=drive)
         for ratio, design in zip(asked, designs, strict=True):
-            group.pairs[(payload, ratio)] = design
+            group.pairs[(mass, ratio)] = design
     return [group.pairs[key] for key in keys]
 
 
-def _pack_needs(group: _Group, pair: Design, key: tuple[float, float], series: int) -> _PackNeeds:
+def _pack_needs(group: _Group, pair: Design, key: tuple[_Mass, float], series: int) -> _PackNeeds:
     found = group.packs.get((*key, series))
     if found is not None:
         return found
@@ -284,12 +290,13 @@ def batch_columns(chunk: Chunk) -> dict[str, list[Any]]:
     # a pack not in the curb mass adds to the vehicle as the pipeline's mass closure does
     pack_mass = np.asarray(bp.pack_mass(cell.mass, series, parallel, b.pack_mass_factor))
     held = curb_pack_mass(spec)
-    shifted = payload if held is None else payload + (pack_mass - held)
-    # the distinct (payload, ratio) pairs in order of first appearance; each row's number
-    first: dict[tuple[float, float], int] = {}
-    of_pair = [
-        first.setdefault(k, len(first)) for k in zip(shifted.tolist(), ratio.tolist(), strict=True)
-    ]
+    beyond = np.zeros(n) if held is None else pack_mass - held
+    # the distinct (vehicle, ratio) pairs in order of first appearance, a vehicle its payload
+    # and its pack's mass beyond the curb mass's (which the acceleration claim's mass carries
+    # too, as size's); each row's number
+    masses = zip(payload.tolist(), beyond.tolist(), strict=True)
+    first: dict[tuple[_Mass, float], int] = {}
+    of_pair = [first.setdefault(k, len(first)) for k in zip(masses, ratio.tolist(), strict=True)]
     keys = list(first)
     pairs = _pair_designs(group, keys)
 
@@ -364,7 +371,7 @@ def _usable(group: _Group, series: int) -> tuple[float, float, float]:
 
 def _pack_columns(
     group: _Group,
-    keys: list[tuple[float, float]],
+    keys: list[tuple[_Mass, float]],
     designed: list[Design],
     of_pair: list[int],
     rows: NDArray[np.intp],

@@ -152,3 +152,57 @@ def test_more_strings_of_the_same_cell_never_lower_the_row_s_mass(parallels: lis
     # and the vehicle carries exactly its pack: mass less pack the same in every row
     rest = [r["mass_kg"] - r["pack_mass_kg"] for r in by_strings]
     assert max(rest) - min(rest) < 1e-9 * max(rest)
+
+
+def test_a_row_s_acceleration_claim_mass_carries_its_pack_as_size_does(tmp_path: Path) -> None:
+    """A user trial's i3 with requirements.acceleration.mass: a sweep row with a heavier pack
+    was timed at the claim's mass without its pack's extra (6.31 s, feasible), where size of
+    the same design carries it (9.07 s, infeasible). The batch row's vehicle now carries its
+    pack beyond the curb mass's as size's pack step does, the claim's mass too."""
+    spec = tmp_path / "moped.toml"
+    claim = 'acceleration = { to = "40 km/h", time = "6 s", mass = "160 kg" }'
+    spec.write_text(MOPED.replace('acceleration = { to = "40 km/h", time = "6 s" }', claim))
+    out = tmp_path / "rows.csv"
+    code, _, err = invoke(
+        "sweep",
+        str(spec),
+        "--fix-sized",
+        "--vary",
+        "battery.parallel=7,14",
+        "--workers",
+        "1",
+        "--json",
+        "-o",
+        str(out),
+    )
+    assert code in (0, 1), err
+    rows = read_rows(out)
+    assert [r["evaluated_by"] for r in rows] == ["batch", "batch"]
+    base = json.loads(invoke("size", str(spec), "--json")[1])
+    held = base["pack"]["mass_kg"]
+    times = []
+    for row in rows:
+        text = (
+            spec.read_text()
+            .replace(
+                "[battery]\n",
+                f"[battery]\nseries = {base['pack']['series']}\nparallel = {row['parallel']}\n"
+                f"curb_pack_mass = {held!r}\n",
+            )
+            .replace('cell = "auto"', f'cell = "{base["pack"]["cell"]}"')
+        )
+        text = text.replace(
+            'motor = "qs-motor-205-50h-v3-hub"',
+            f'motor = "qs-motor-205-50h-v3-hub"\ngear_ratio = {base["gear"]["ratio"]!r}',
+        )
+        one = tmp_path / f"p{row['parallel']}.toml"
+        one.write_text(text)
+        size = json.loads(invoke("size", str(one), "--json")[1])
+        performance = size["motor"]["performance"]
+        assert math.isclose(float(row["accel_time_s"]), performance["accel_time_s"], rel_tol=REL)
+        # the claim's mass with the pack's difference, as size judges it
+        assert size["mass"]["acceleration_total_kg"] == pytest.approx(
+            160 + float(row["pack_mass_kg"]) - held, rel=1e-9
+        )
+        times.append(float(row["accel_time_s"]))
+    assert times[1] > times[0]  # twice the strings: a heavier moped, a slower launch
