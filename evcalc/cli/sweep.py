@@ -411,10 +411,11 @@ def _finish(
     if plot is not None and kind is not None:
         save_plot(plot_front(front, axes, plan.name), plot, kind)
     shown = front if objectives else None
+    fixed = plan.fixed if plan.fix_sized else None
     report = Report(
-        json=lambda: summary_json(outcome, path, shown, plan.held_pack),
+        json=lambda: summary_json(outcome, path, shown, plan.held_pack, fixed),
         lines=lambda: summary_text(
-            outcome, path, plan.groups, shown, plan.keys, plot, plan.held_pack
+            outcome, path, plan.groups, shown, plan.keys, plot, plan.held_pack, fixed
         ),
     )
     text = renderer.render(report).text

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -86,12 +86,18 @@ def summary_text(
     keys: Sequence[str],
     plot: Path | None = None,
     held_pack: float | None = None,
+    fixed: Mapping[str, Any] | None = None,
 ) -> str:
     """The text report of a sweep: the front's table (``front`` None: no objectives), the
-    summary, the pack the curb mass holds where the sweep took the base spec's, and where
-    the plot went."""
+    summary, what ``--fix-sized`` fixed, the pack the curb mass holds where the sweep took
+    the base spec's, and where the plot went."""
     text = "" if front is None else front_table(front, keys) + "\n"
     text += summary(outcome, output, groups)
+    if fixed is not None:
+        said = ", ".join(
+            f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in fixed.items()
+        )
+        text += f"fixed as the base spec sized them: {said or 'nothing (every key varied)'}\n"
     if held_pack is not None:
         text += (
             f"the curb mass holds the base spec's pack, {held_pack:.4g} kg (battery.curb_pack_mass "
@@ -103,11 +109,16 @@ def summary_text(
 
 
 def summary_json(
-    outcome: Outcome, output: Path, front: Front | None, held_pack: float | None = None
+    outcome: Outcome,
+    output: Path,
+    front: Front | None,
+    held_pack: float | None = None,
+    fixed: Mapping[str, Any] | None = None,
 ) -> str:
     """The summary and the front (``front`` None: no objectives, null) as deterministic JSON
     text, but for the seconds the sweep took; ``curb_pack_mass_kg`` the pack the curb mass
-    holds where the sweep took the base spec's (null: the spec states it, or none)."""
+    holds where the sweep took the base spec's (null: the spec states it, or none); ``fixed``
+    what ``--fix-sized`` fixed, key by key (null without it)."""
     from evcalc.report.jsontext import to_json
 
     data = {
@@ -117,6 +128,7 @@ def summary_json(
         "seconds": outcome.seconds,
         "output": str(output),
         "curb_pack_mass_kg": held_pack,
+        "fixed": None if fixed is None else dict(fixed),
         "front": None if front is None else front_json(front),
     }
     return to_json(data)

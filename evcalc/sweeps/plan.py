@@ -110,6 +110,9 @@ class Plan:
     held_pack: float | None = None
     """The pack the curb mass holds, set for every row as ``battery.curb_pack_mass`` where
     the spec does not state it: the base spec's own pack (:func:`_held_pack`). [kg]"""
+    fix_sized: bool = False
+    """Whether the sweep fixes the base spec's sized design (``--fix-sized``, ``fix =
+    "sized"``): ``fixed`` is then what it fixed, perhaps nothing."""
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -444,7 +447,8 @@ def build_plan(
         varied.append(_expand(key, value, where, base, spec_file, catalogue, sample is not None))
     fixed: dict[str, Any] = {}
     sized: Design | None = None
-    if fix_sized or (sweep is not None and sweep.fix == "sized"):
+    fix_sized = fix_sized or (sweep is not None and sweep.fix == "sized")
+    if fix_sized:
         fixed, sized = _fix_sized(base, base_spec, spec_file, catalogues, {v.key for v in varied})
     held = _held_pack(base, base_spec, spec_file, catalogues, {v.key for v in varied}, sized)
     _objective_chooses(varied, base_spec, fixed)
@@ -455,7 +459,7 @@ def build_plan(
         key=lambda d: BATCH_KEYS.index(d.keys[0]),
     )
     extra = tuple(str(Path(c).resolve()) for c in catalogues)
-    plan = Plan(base, str(spec_path.resolve()), extra, sizing, batch, name, fixed, held)
+    plan = Plan(base, str(spec_path.resolve()), extra, sizing, batch, name, fixed, held, fix_sized)
     plan.validate()
     return plan
 
@@ -573,6 +577,17 @@ def _dimensions(varied: list[_Varied], sample: int | None, seed: int) -> list[Di
     return [*lists, joint]
 
 
+FIXED_WITH = {
+    "powertrain.gear_ratio": ("powertrain.motor",),
+    "battery.series": ("battery.cell", "powertrain.motor"),
+    "battery.parallel": ("battery.cell", "powertrain.motor"),
+}
+"""What a fixed key of ``--fix-sized`` rests on: varied, it is sized again for each row (a
+ratio is the base motor's, a count of strings the base cell's within the base motor's
+voltage window), where the base's value would judge another motor or cell by numbers
+chosen for the first."""
+
+
 def _fix_sized(
     base: dict[str, Any],
     spec: Spec,
@@ -580,8 +595,9 @@ def _fix_sized(
     extra: Sequence[Path],
     varied: set[str],
 ) -> tuple[dict[str, Any], Design]:
-    """Size the base spec once; fix its motor, ratio, cell and counts where not varied. The
-    keys fixed, and the design sized."""
+    """Size the base spec once; fix its motor, ratio, cell and counts where neither they nor
+    what they rest on (:data:`FIXED_WITH`) are varied. The keys fixed, and the design
+    sized."""
     from evcalc.pipeline import SIZE_STEPS, run
 
     design = run(spec, spec_file, SIZE_STEPS, extra)
@@ -599,7 +615,12 @@ def _fix_sized(
         "battery.series": pack.series,
         "battery.parallel": pack.parallel,
     }
-    kept = {k: v for k, v in fixed.items() if k not in varied}
+    # a key whose meaning rests on a varied one is sized again with it (FIXED_WITH)
+    kept = {
+        k: v
+        for k, v in fixed.items()
+        if k not in varied and not varied & set(FIXED_WITH.get(k, ()))
+    }
     for key, value in kept.items():
         set_path(base, key, value, key)
     return kept, design

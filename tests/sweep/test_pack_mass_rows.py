@@ -206,3 +206,52 @@ def test_a_row_s_acceleration_claim_mass_carries_its_pack_as_size_does(tmp_path:
         )
         times.append(float(row["accel_time_s"]))
     assert times[1] > times[0]  # twice the strings: a heavier moped, a slower launch
+
+
+def test_fix_sized_with_the_cell_varied_sizes_each_row_s_counts_for_its_cell(
+    tmp_path: Path,
+) -> None:
+    """A user trial varied battery.cell with --fix-sized: every other cell was judged at the
+    base cell's 115 in series (483 V, past the window). The counts rest on the cell, so they
+    are sized for each row's cell; the motor and ratio stay the base's, and the summary says
+    what was fixed."""
+    spec = tmp_path / "moped.toml"
+    base = size_json(tmp_path, "base", {})
+    cells = [base["pack"]["cell"], "samsung-inr21700-50e"]
+    assert cells[0] != cells[1]
+    out = tmp_path / "rows.csv"
+    spec.write_text(MOPED)
+    code, summary, err = invoke(
+        "sweep",
+        str(spec),
+        "--fix-sized",
+        "--vary",
+        f"battery.cell={','.join(cells)}",
+        "--workers",
+        "1",
+        "--json",
+        "-o",
+        str(out),
+    )
+    assert code in (0, 1), err
+    fixed = json.loads(summary)["fixed"]
+    assert fixed == {
+        "powertrain.motor": base["motor"]["id"],
+        "powertrain.gear_ratio": base["gear"]["ratio"],
+    }
+    held = json.loads(summary)["curb_pack_mass_kg"]
+    for row, cell in zip(read_rows(out), cells, strict=True):
+        assert row["cell"] == cell
+        text = MOPED.replace(
+            'cell = "auto"', f'cell = "{cell}"\ncurb_pack_mass = {held!r}'
+        ).replace(
+            'motor = "qs-motor-205-50h-v3-hub"',
+            f'motor = "qs-motor-205-50h-v3-hub"\ngear_ratio = {base["gear"]["ratio"]!r}',
+        )
+        one = tmp_path / f"{cell}.toml"
+        one.write_text(text)
+        code, out_json, err = invoke("size", str(one), "--json")
+        size = json.loads(out_json)
+        # the row's counts are size's for its own cell, not the base cell's
+        assert int(row["series"]) == size["pack"]["series"]
+        check_against_size(row, size)
