@@ -410,9 +410,12 @@ def cycle_masses(spec: Spec, demand: Demand, motors: Sequence[MotorEntry]) -> li
 
 
 def drives(
-    spec: Spec, cycle: Cycle, vehicles: Sequence[tuple[Demand, MotorEntry, Sequence[float]]]
+    spec: Spec,
+    cycle: Cycle,
+    vehicles: Sequence[tuple[Spec, Demand, MotorEntry, Sequence[float]]],
 ) -> list[Drive]:
-    """For each vehicle (its demand, its one motor and the ratios it is asked at) what
+    """For each vehicle (its own spec, its demand, its one motor and the ratios it is asked
+    at; the vehicles differing in their masses only, ``spec`` the rest) what
     :func:`choose_at` and :func:`as_built` drive over the cycle, every (vehicle, ratio) pair
     of them all in one batch: a vehicle's :data:`Drive` gives the pairs it was asked for."""
     from evcalc.sizing.cycle_check import cycle_demands
@@ -420,14 +423,14 @@ def drives(
     masses: list[MassBreakdown] = []
     motors: list[MotorEntry] = []
     ratios: list[float] = []
-    for demand, motor, at in vehicles:
-        masses += cycle_masses(spec, demand, [motor] * len(at))
+    for own, demand, motor, at in vehicles:
+        masses += cycle_masses(own, demand, [motor] * len(at))
         motors += [motor] * len(at)
         ratios += [float(r) for r in at]
     found, bad = cycle_demands(spec, cycle, masses, motors, ratios, spec.powertrain.motor_count)
     out: list[Drive] = []
     first = 0
-    for _, motor, at in vehicles:
+    for _, _, motor, at in vehicles:
         row = {(motor.id, float(r)): first + k for k, r in enumerate(at)}
         first += len(at)
 

@@ -203,7 +203,9 @@ def _pair_designs(group: _Group, keys: list[tuple[_Mass, float]]) -> list[Design
     # every (mass, ratio) pair of the chunk driven over the cycle in one batch
     cycle = vehicles[0][1].base.drive_cycle
     assert cycle is not None  # a fixed vehicle is judged on its spec's cycle
-    driving = drives(vehicles[0][0], cycle, [(v.base.demand, v.motor, at) for _, v, at in vehicles])
+    driving = drives(
+        vehicles[0][0], cycle, [(own, v.base.demand, v.motor, at) for own, v, at in vehicles]
+    )
     for mass, (spec, vehicle, asked), drive in zip(missing, vehicles, driving, strict=True):
         designs = designs_at_ratios(spec, group.spec_file, asked, vehicle=vehicle, drive=drive)
         for ratio, design in zip(asked, designs, strict=True):

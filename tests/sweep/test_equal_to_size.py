@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from tests.conftest import ROOT
 from tests.sweep.helpers import CITY_CAR, FIXED, HELD, invoke, read_rows, write_spec
 
 REL = 1e-9
@@ -427,3 +428,42 @@ def test_many_vehicle_masses_in_one_chunk_as_size_does(tmp_path: Path) -> None:
     )
     driven = [r for r in rows if float(r["gear_ratio"]) == 11.5]
     assert driven and all("cannot follow" in r["reasons"] for r in driven)
+
+
+def test_a_batch_of_payloads_with_a_held_motor_mass_is_the_same_in_either_order(
+    tmp_path: Path,
+) -> None:
+    # a review found every payload of a chunk driven over the cycle at the first payload's
+    # mass where the spec states the motors the curb mass holds (the motorcycle does): the
+    # pack's energy need, and so the verdict, followed the order of the payloads
+    def rows(payloads: str) -> dict[tuple[str, str], dict[str, str]]:
+        out = tmp_path / "rows.csv"
+        code, _, err = invoke(
+            "sweep",
+            str(ROOT / "specs" / "motorcycle.toml"),
+            "--fix-sized",
+            "--vary",
+            "powertrain.gear_ratio=6,7",
+            "--vary",
+            f"vehicle.payload={payloads}",
+            "--workers",
+            "1",
+            "-o",
+            str(out),
+        )
+        assert code in (0, 1), err
+        found = read_rows(out)
+        assert {r["evaluated_by"] for r in found} == {"batch"}
+        return {(r["vehicle.payload"], r["powertrain.gear_ratio"]): r for r in found}
+
+    light_first, heavy_first = rows("0 kg,200 kg"), rows("200 kg,0 kg")
+    assert light_first.keys() == heavy_first.keys()
+    for key, row in light_first.items():
+        other = heavy_first[key]
+        assert (row["feasible"], row["reasons"]) == (other["feasible"], other["reasons"]), key
+        for column in ("mass_kg", "energy_wh_per_km", "range_km"):
+            a, b = row[column], other[column]
+            assert (a == b == "") or float(a) == pytest.approx(float(b), rel=1e-12), column
+    # the 200 kg rider at ratio 6: the pack falls short of the energy, at its own mass
+    assert "energy needs" in light_first[("200.0", "6.0")]["reasons"]
+    assert light_first[("0.0", "6.0")]["feasible"] == "true"
