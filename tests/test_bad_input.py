@@ -409,3 +409,15 @@ def test_a_three_wheeler_s_single_wheel_stands_beside_the_other_axle_s_pair(tmp_
     code, _, err = run("demand", path)
     assert code in (0, 1)
     assert "wheel_radius" not in err
+
+
+def test_a_pack_voltage_beside_a_fixed_series_count_is_refused(tmp_path: Path) -> None:
+    """battery.voltage chooses the series count: beside a fixed count nothing read it (a
+    review's sweep over it gave identical rows). Both given is an input error naming them."""
+    text = (ROOT / "specs" / "city-car.toml").read_text()
+    spec = tmp_path / "both.toml"
+    spec.write_text(text.replace("[battery]\n", '[battery]\nvoltage = "350 V"\nseries = 96\n', 1))
+    result = CliRunner().invoke(app, ["size", str(spec)])
+    assert result.exit_code == 2
+    assert "battery" in result.stderr and "expected voltage or series, not both" in result.stderr
+    assert "Traceback" not in result.stderr

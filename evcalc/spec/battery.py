@@ -1,9 +1,9 @@
 """``[battery]``: the cell (or the choice), the pack's voltage and counts, and how its
 energy is sized."""
 
-from typing import Annotated, Literal
+from typing import Annotated, Literal, Self
 
-from pydantic import BeforeValidator, Field, StrictBool, WithJsonSchema
+from pydantic import BeforeValidator, Field, StrictBool, WithJsonSchema, model_validator
 
 from evcalc.spec.base import Fraction, Mass, Speed, Table
 from evcalc.validation import Q
@@ -58,3 +58,14 @@ class Battery(Table):
     cruise_speed: Speed | None = Field(
         default=None, description="constant-speed method; default: the top speed"
     )
+
+    @model_validator(mode="after")
+    def _voltage_or_series(self) -> Self:
+        # the voltage only chooses the series count: beside a fixed count it would be read by
+        # nothing, and a review found it so (a sweep over it gave the same rows)
+        if self.voltage != "auto" and self.series != "auto":
+            raise ValueError(
+                "expected voltage or series, not both: the series count sets the pack's "
+                "voltage (voltage chooses the count nearest it)"
+            )
+        return self

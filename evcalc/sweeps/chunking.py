@@ -18,7 +18,8 @@ def in_parts(items: Iterator[Any], size: int) -> Iterator[list[Any]]:
 
 
 MASS_KEYS = ("vehicle.payload", "battery.series", "battery.parallel")
-"""The batch keys that set a row's vehicle mass where the vehicle carries its pack."""
+"""The batch keys that set a row's vehicle mass: the payload always, the counts where the
+vehicle carries its pack."""
 _MASS_MS, _RATIO_MS, _ROW_MS, _CHUNK_MS = 3.5, 0.7, 0.1, 500.0
 """What a batch chunk costs (measured on the budget sweep's city car: the motor step of a
 vehicle mass, of each ratio at that mass with its pack's needs, a row's cycle check), and
@@ -26,10 +27,13 @@ the work a chunk holds at most. Rows that cannot follow the cycle, each driven a
 forward simulation (some 7 ms on WLTC), are not foreseen. [ms]"""
 
 
-def by_cost(items: Iterator[Any], mass_at: list[int]) -> Iterator[list[Any]]:
+def by_cost(
+    items: Iterator[Any], mass_at: list[int], ratio_at: int | None = None
+) -> Iterator[list[Any]]:
     """Consecutive lists of combinations, each about a chunk's work (``_CHUNK_MS``) where the
-    rows carry their own vehicle mass (each distinct mass a motor step, ``mass_at``: the
-    places of the keys that set it in a combination's values), at most ``BATCH_CHUNK``."""
+    rows differ in vehicle mass (each distinct mass a motor step, ``mass_at``: the places of
+    the keys that set it in a combination's values; each distinct ratio at a mass, at
+    ``ratio_at`` (None: not varied), its share of it), at most ``BATCH_CHUNK``."""
     part: list[Any] = []
     masses: set[tuple[Any, ...]] = set()
     pairs: set[tuple[Any, ...]] = set()
@@ -37,7 +41,7 @@ def by_cost(items: Iterator[Any], mass_at: list[int]) -> Iterator[list[Any]]:
         values = tuple(itertools.chain.from_iterable(item))
         mass = tuple(values[i] for i in mass_at)
         masses.add(mass)
-        pairs.add(values)
+        pairs.add((mass, None if ratio_at is None else values[ratio_at]))
         part.append(item)
         cost = _MASS_MS * len(masses) + _RATIO_MS * len(pairs) + _ROW_MS * len(part)
         if cost >= _CHUNK_MS or len(part) == BATCH_CHUNK:

@@ -35,8 +35,10 @@ from pydantic import BaseModel
 
 from evcalc.errors import InputError, UsageError
 from evcalc.spec import Spec, parse_spec
+from evcalc.sweeps import fixing
 from evcalc.sweeps.chunking import BATCH_CHUNK, MASS_KEYS, by_cost, in_parts
 from evcalc.sweeps.filters import catalogue_ids
+from evcalc.sweeps.fixing import set_path
 from evcalc.sweeps.model import (
     CatalogueFilter,
     Range,
@@ -109,7 +111,8 @@ class Plan:
     """What ``fix = "sized"`` fixed, key by key."""
     held_pack: float | None = None
     """The pack the curb mass holds, set for every row as ``battery.curb_pack_mass`` where
-    the spec does not state it: the base spec's own pack (:func:`_held_pack`). [kg]"""
+    the spec does not state it: the base spec's own pack
+    (:func:`evcalc.sweeps.fixing.held_pack`). [kg]"""
     fix_sized: bool = False
     """Whether the sweep fixes the base spec's sized design (``--fix-sized``, ``fix =
     "sized"``): ``fixed`` is then what it fixed, perhaps nothing."""
@@ -170,12 +173,13 @@ class Plan:
             if fixed:
                 if pending:
                     yield flush()
-                # rows that carry their own pack: each mass a motor step, the chunk cut by cost
-                by_mass = curb_pack_mass(spec) is not None and bool(
-                    set(MASS_KEYS[1:]) & set(batch_keys)
-                )
-                at = [batch_keys.index(k) for k in MASS_KEYS if k in batch_keys]
-                parts = by_cost(combos, at) if by_mass else in_parts(combos, BATCH_CHUNK)
+                # rows of their own vehicle mass (their payload; their pack, where carried):
+                # each mass a motor step, the chunk cut by cost
+                carried = MASS_KEYS if curb_pack_mass(spec) is not None else MASS_KEYS[:1]
+                at = [batch_keys.index(k) for k in carried if k in batch_keys]
+                ratio = "powertrain.gear_ratio"
+                ratio_at = batch_keys.index(ratio) if ratio in batch_keys else None
+                parts = by_cost(combos, at, ratio_at) if at else in_parts(combos, BATCH_CHUNK)
                 for part in parts:
                     values = [own + tuple(itertools.chain.from_iterable(c)) for c in part]
                     items = tuple(zip(range(index, index + len(values)), values, strict=True))
@@ -218,23 +222,6 @@ def fixed_design(spec: Spec, varied: set[str], auto_varied: set[str]) -> bool:
         if key in auto_varied or (key not in varied and value == "auto"):
             return False
     return True
-
-
-def set_path(data: dict[str, Any], key: str, value: Any, where: str) -> None:
-    """Set a dotted key in spec data, creating tables on the way."""
-    parts = key.split(".")
-    if not all(parts):
-        raise InputError("expected a dotted spec key such as vehicle.payload", key=where)
-    node = data
-    for i, part in enumerate(parts[:-1]):
-        nxt = node.setdefault(part, {})
-        if not isinstance(nxt, dict):
-            raise InputError(
-                f"{'.'.join(parts[: i + 1])} is a value, not a table: no key below it",
-                key=where,
-            )
-        node = nxt
-    node[parts[-1]] = copy.deepcopy(value)
 
 
 def substituted(base: dict[str, Any], values: Sequence[tuple[str, Any]]) -> dict[str, Any]:
@@ -449,8 +436,10 @@ def build_plan(
     sized: Design | None = None
     fix_sized = fix_sized or (sweep is not None and sweep.fix == "sized")
     if fix_sized:
-        fixed, sized = _fix_sized(base, base_spec, spec_file, catalogues, {v.key for v in varied})
-    held = _held_pack(base, base_spec, spec_file, catalogues, {v.key for v in varied}, sized)
+        fixed, sized = fixing.fix_sized(
+            base, base_spec, spec_file, catalogues, {v.key for v in varied}
+        )
+    held = fixing.held_pack(base, base_spec, spec_file, catalogues, {v.key for v in varied}, sized)
     _objective_chooses(varied, base_spec, fixed)
     dims = _dimensions(varied, sample, seed)
     sizing = [d for d in dims if not set(d.keys) <= set(BATCH_KEYS)]
@@ -575,88 +564,3 @@ def _dimensions(varied: list[_Varied], sample: int | None, seed: int) -> list[Di
     joint = Dimension(tuple(v.key for v in ranges), list(zip(*columns, strict=True)))
     lists = [Dimension((v.key,), [(x,) for x in v.values]) for v in varied if v.sampled is None]
     return [*lists, joint]
-
-
-FIXED_WITH = {
-    "powertrain.gear_ratio": ("powertrain.motor",),
-    "battery.series": ("battery.cell", "powertrain.motor"),
-    "battery.parallel": ("battery.cell", "powertrain.motor"),
-}
-"""What a fixed key of ``--fix-sized`` rests on: varied, it is sized again for each row (a
-ratio is the base motor's, a count of strings the base cell's within the base motor's
-voltage window), where the base's value would judge another motor or cell by numbers
-chosen for the first."""
-
-
-def _fix_sized(
-    base: dict[str, Any],
-    spec: Spec,
-    spec_file: str,
-    extra: Sequence[Path],
-    varied: set[str],
-) -> tuple[dict[str, Any], Design]:
-    """Size the base spec once; fix its motor, ratio, cell and counts where neither they nor
-    what they rest on (:data:`FIXED_WITH`) are varied. The keys fixed, and the design
-    sized."""
-    from evcalc.pipeline import SIZE_STEPS, run
-
-    design = run(spec, spec_file, SIZE_STEPS, extra)
-    choice, pack = design.motor, design.pack
-    if choice is None or choice.motor is None or choice.ratio is None or pack is None:
-        raise UsageError(
-            "fix = sized: the base spec has no sized design to fix ("
-            + "; ".join(design.reasons[:2])
-            + ")"
-        )
-    fixed = {
-        "powertrain.motor": choice.motor.id,
-        "powertrain.gear_ratio": choice.ratio,
-        "battery.cell": pack.cell.id,
-        "battery.series": pack.series,
-        "battery.parallel": pack.parallel,
-    }
-    # a key whose meaning rests on a varied one is sized again with it (FIXED_WITH)
-    kept = {
-        k: v
-        for k, v in fixed.items()
-        if k not in varied and not varied & set(FIXED_WITH.get(k, ()))
-    }
-    for key, value in kept.items():
-        set_path(base, key, value, key)
-    return kept, design
-
-
-HELD_KEYS = ("battery.pack_in_curb_mass", "battery.curb_pack_mass")
-"""The keys that say which pack the curb mass holds."""
-
-
-def _held_pack(
-    base: dict[str, Any],
-    spec: Spec,
-    spec_file: str,
-    extra: Sequence[Path],
-    varied: set[str],
-    sized: Design | None,
-) -> float | None:
-    """The pack the curb mass holds, set in the base as ``battery.curb_pack_mass`` where the
-    spec says the curb mass holds its pack (``pack_in_curb_mass = true``) without saying
-    which: the base spec's own pack, as ``size`` gives it (``sized``, when the sweep sized
-    it already). So a row whose pack differs from it (another cell, count or payload) carries
-    the difference, each row what ``size`` gives with its values and that key. None where
-    the spec states it, varies it, has no battery, or its base sizes no pack (rows then keep
-    the warning ``pack.curb-mass-open``). [kg]"""
-    from evcalc.sizing.bank_design import storage_kind
-
-    b = spec.battery
-    if storage_kind(spec) == "supercap" or not b.pack_in_curb_mass:
-        return None
-    if b.curb_pack_mass is not None or varied & set(HELD_KEYS):
-        return None
-    if sized is None:
-        from evcalc.pipeline import SIZE_STEPS, run
-
-        sized = run(spec, spec_file, SIZE_STEPS, extra)
-    if sized.pack is None:
-        return None
-    set_path(base, HELD_KEYS[1], sized.pack.mass, HELD_KEYS[1])
-    return sized.pack.mass

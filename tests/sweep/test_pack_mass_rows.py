@@ -255,3 +255,31 @@ def test_fix_sized_with_the_cell_varied_sizes_each_row_s_counts_for_its_cell(
         # the row's counts are size's for its own cell, not the base cell's
         assert int(row["series"]) == size["pack"]["series"]
         check_against_size(row, size)
+
+
+def test_fix_sized_with_the_pack_voltage_varied_sizes_each_row_s_counts(tmp_path: Path) -> None:
+    """A review varied battery.voltage with --fix-sized: both rows kept the base's series
+    count, the varied key read by nothing. The counts rest on it; each row's series count is
+    the one nearest its voltage (the summary fixes neither count)."""
+    spec = tmp_path / "moped.toml"
+    spec.write_text(MOPED)
+    out = tmp_path / "rows.csv"
+    code, summary, err = invoke(
+        "sweep",
+        str(spec),
+        "--fix-sized",
+        "--vary",
+        "battery.voltage=48 V,60 V",
+        "--workers",
+        "1",
+        "--json",
+        "-o",
+        str(out),
+    )
+    assert code in (0, 1), err
+    fixed = json.loads(summary)["fixed"]
+    assert "battery.series" not in fixed and "battery.parallel" not in fixed
+    cell = load_catalogue().cell(fixed["battery.cell"])
+    for row, volts in zip(read_rows(out), (48.0, 60.0), strict=True):
+        # the count whose nominal voltage is nearest the target
+        assert abs(int(row["series"]) * cell.voltage_nominal - volts) <= cell.voltage_nominal / 2

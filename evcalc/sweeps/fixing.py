@@ -1,0 +1,131 @@
+"""What a sweep takes from its base spec as sized: the keys ``--fix-sized`` fixes (and those
+it leaves to each row, :data:`FIXED_WITH`) and the pack the curb mass holds, each set in the
+base spec's data (:func:`set_path`) before its rows are built."""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from evcalc.errors import InputError, UsageError
+from evcalc.spec import Spec
+
+if TYPE_CHECKING:
+    from evcalc.design import Design
+
+__all__ = ["FIXED_WITH", "HELD_KEYS", "fix_sized", "held_pack", "set_path"]
+
+
+def set_path(data: dict[str, Any], key: str, value: Any, where: str) -> None:
+    """Set a dotted key in spec data, creating tables on the way."""
+    parts = key.split(".")
+    if not all(parts):
+        raise InputError("expected a dotted spec key such as vehicle.payload", key=where)
+    node = data
+    for i, part in enumerate(parts[:-1]):
+        nxt = node.setdefault(part, {})
+        if not isinstance(nxt, dict):
+            raise InputError(
+                f"{'.'.join(parts[: i + 1])} is a value, not a table: no key below it",
+                key=where,
+            )
+        node = nxt
+    node[parts[-1]] = copy.deepcopy(value)
+
+
+FIXED_WITH = {
+    "powertrain.gear_ratio": ("powertrain.motor",),
+    "battery.series": (
+        "battery.cell",
+        "powertrain.motor",
+        "battery.voltage",
+        "powertrain.controller_voltage_range",
+    ),
+    "battery.parallel": (
+        "battery.cell",
+        "powertrain.motor",
+        "battery.voltage",
+        "powertrain.controller_voltage_range",
+    ),
+}
+"""What a fixed key of ``--fix-sized`` rests on: varied, it is sized again for each row (a
+ratio is the base motor's; the counts the base cell's, within the base motor's voltage
+window or the spec's, near the spec's ``battery.voltage``: a varied series count keeps the
+parallel count, to compare packs of one string count), where the base's value
+would judge another motor or cell by numbers chosen for the first."""
+
+
+def fix_sized(
+    base: dict[str, Any],
+    spec: Spec,
+    spec_file: str,
+    extra: Sequence[Path],
+    varied: set[str],
+) -> tuple[dict[str, Any], Design]:
+    """Size the base spec once; fix its motor, ratio, cell and counts where neither they nor
+    what they rest on (:data:`FIXED_WITH`) are varied. The keys fixed, and the design
+    sized."""
+    from evcalc.pipeline import SIZE_STEPS, run
+
+    design = run(spec, spec_file, SIZE_STEPS, extra)
+    choice, pack = design.motor, design.pack
+    if choice is None or choice.motor is None or choice.ratio is None or pack is None:
+        raise UsageError(
+            "fix = sized: the base spec has no sized design to fix ("
+            + "; ".join(design.reasons[:2])
+            + ")"
+        )
+    fixed = {
+        "powertrain.motor": choice.motor.id,
+        "powertrain.gear_ratio": choice.ratio,
+        "battery.cell": pack.cell.id,
+        "battery.series": pack.series,
+        "battery.parallel": pack.parallel,
+    }
+    # a key whose meaning rests on a varied one is sized again with it (FIXED_WITH)
+    kept = {
+        k: v
+        for k, v in fixed.items()
+        if k not in varied and not varied & set(FIXED_WITH.get(k, ()))
+    }
+    for key, value in kept.items():
+        set_path(base, key, value, key)
+    return kept, design
+
+
+HELD_KEYS = ("battery.pack_in_curb_mass", "battery.curb_pack_mass")
+"""The keys that say which pack the curb mass holds."""
+
+
+def held_pack(
+    base: dict[str, Any],
+    spec: Spec,
+    spec_file: str,
+    extra: Sequence[Path],
+    varied: set[str],
+    sized: Design | None,
+) -> float | None:
+    """The pack the curb mass holds, set in the base as ``battery.curb_pack_mass`` where the
+    spec says the curb mass holds its pack (``pack_in_curb_mass = true``) without saying
+    which: the base spec's own pack, as ``size`` gives it (``sized``, when the sweep sized
+    it already). So a row whose pack differs from it (another cell, count or payload) carries
+    the difference, each row what ``size`` gives with its values and that key. None where
+    the spec states it, varies it, has no battery, or its base sizes no pack (rows then keep
+    the warning ``pack.curb-mass-open``). [kg]"""
+    from evcalc.sizing.bank_design import storage_kind
+
+    b = spec.battery
+    if storage_kind(spec) == "supercap" or not b.pack_in_curb_mass:
+        return None
+    if b.curb_pack_mass is not None or varied & set(HELD_KEYS):
+        return None
+    if sized is None:
+        from evcalc.pipeline import SIZE_STEPS, run
+
+        sized = run(spec, spec_file, SIZE_STEPS, extra)
+    if sized.pack is None:
+        return None
+    set_path(base, HELD_KEYS[1], sized.pack.mass, HELD_KEYS[1])
+    return sized.pack.mass
