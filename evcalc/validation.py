@@ -14,7 +14,7 @@ import stat
 import tomllib
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, get_args, get_origin
+from typing import Annotated, Any, get_args, get_origin
 
 from pydantic import BaseModel, GetCoreSchemaHandler, GetJsonSchemaHandler, ValidationError
 from pydantic_core import core_schema
@@ -171,6 +171,11 @@ class Q:
             options.append({"const": self.auto})
         description = describe(self.kind) if units else _count_description(self.bounds)
         return {"anyOf": options, "description": description}
+
+
+Fraction = Annotated[float, Q("fraction", gt=0, le=1)]
+"""A share of a whole above 0 and at most 1 (an efficiency, a state of charge): a number or
+per cent, in the spec and the catalogues alike."""
 
 
 def _count_description(bounds: dict[str, float | None]) -> str:

@@ -49,7 +49,7 @@ from evcalc.physics import ocv as ocv_physics
 from evcalc.physics.battery import pack_energy
 from evcalc.physics.motor import FloatArray
 from evcalc.units import RPM
-from evcalc.validation import Q
+from evcalc.validation import Fraction, Q
 
 __all__ = [
     "DEFAULT_VOLTAGE_TOLERANCE",
@@ -85,7 +85,6 @@ Current = Annotated[float, Q("current", gt=0)]
 CurrentOrZero = Annotated[float, Q("current", ge=0)]
 Resistance = Annotated[float, Q("resistance", gt=0)]
 Length = Annotated[float, Q("length", gt=0)]
-Fraction = Annotated[float, Q("fraction", gt=0, le=1)]
 Ratio = Annotated[float, Q("count", gt=0)]
 Price = Annotated[float, Q("count", ge=0)]
 

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from evcalc.report.sheet import Printer, Sheet, esc, fmt
-from evcalc.sizing.pack import ONE_STRING
+from evcalc.sizing.pack import parallel_words
 from evcalc.units import WATT_HOUR
 
 if TYPE_CHECKING:
@@ -143,9 +143,7 @@ def render_bank(design: Design, console: Printer) -> None:
     t.add_column("")
     t.add_row("series", str(s.series), esc(b.series_by))
     needed = ", ".join(f"{k} {n}" for k, n in s.strings_for.items())
-    why = (
-        b.limited_by if b.limited_by.startswith(("fixed", ONE_STRING)) else f"set by {b.limited_by}"
-    )
+    why = parallel_words(b.limited_by)
     t.add_row("parallel", str(s.parallel), esc(f"{why} (needs: {needed})"))
     t.add_row(
         "capacitance, ESR", f"{fmt(s.capacitance, 'F', 4)}, {fmt(s.esr * 1e3, 'mOhm', 4)}", ""

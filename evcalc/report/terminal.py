@@ -18,7 +18,7 @@ from evcalc.report.data import rotors_mass
 from evcalc.report.inputs import fmt_speed, render_inputs
 from evcalc.report.sheet import Printer, Sheet, esc, fmt
 from evcalc.sizing.demand import POINT_ORDER, Demand, OperatingPoint
-from evcalc.sizing.pack import ONE_STRING, WINDOW_SOURCES
+from evcalc.sizing.pack import WINDOW_SOURCES, parallel_words
 from evcalc.sizing.stability import Margin, Stability, turn_speed
 from evcalc.text import rollout_words
 from evcalc.units import AMPERE_HOUR, KMH, RPM, WATT_HOUR
@@ -345,9 +345,7 @@ def render_pack(design: Design, console: Printer) -> None:
         (
             "parallel N",
             str(p.parallel),
-            p.limited_by
-            if p.limited_by.startswith(("fixed", ONE_STRING))
-            else f"set by {p.limited_by}",
+            parallel_words(p.limited_by),
         ),
         (
             f"{star.get('energy', '')}N for energy",

@@ -53,6 +53,13 @@ ONE_STRING = "one string meets every need"
 """What sets a parallel count of one that no need asks more of: no need binds (a pack's or a
 bank's ``limited_by``)."""
 
+
+def parallel_words(limited_by: str) -> str:
+    """A parallel count's ``limited_by`` as the reports say it: "set by energy", or as it is
+    where no need set it ("fixed in the spec", :data:`ONE_STRING`)."""
+    return limited_by if limited_by.startswith(("fixed", ONE_STRING)) else f"set by {limited_by}"
+
+
 WINDOW_SOURCES: dict[str, str] = {
     "spec": "powertrain.controller_voltage_range",
     "catalogue": "the motor's catalogue range",

@@ -19,7 +19,7 @@ modules): pydantic would otherwise evaluate every field's annotation string when
 the models, a few milliseconds of each start.
 """
 
-from evcalc.spec.base import Fraction, Length, Mass, Speed, Table
+from evcalc.spec.base import Length, Mass, Speed, Table
 from evcalc.spec.battery import AutoCount, Battery
 from evcalc.spec.catalogue import CatalogueFiles
 from evcalc.spec.environment import Environment
@@ -39,6 +39,7 @@ from evcalc.spec.requirements import (
 )
 from evcalc.spec.rules import Rules
 from evcalc.spec.vehicle import DEFAULT_WHEELS, Axle, Layout, Vehicle
+from evcalc.validation import Fraction
 
 __all__ = [
     "CYCLE_NAMES",

@@ -10,7 +10,6 @@ from evcalc.validation import Q
 Mass = Annotated[float, Q("mass", gt=0)]
 Length = Annotated[float, Q("length", gt=0)]
 Speed = Annotated[float, Q("speed", gt=0)]
-Fraction = Annotated[float, Q("fraction", gt=0, le=1)]
 
 
 class Table(BaseModel):

@@ -5,8 +5,8 @@ from typing import Annotated, Literal, Self
 
 from pydantic import BeforeValidator, Field, StrictBool, WithJsonSchema, model_validator
 
-from evcalc.spec.base import Fraction, Mass, Speed, Table
-from evcalc.validation import Q
+from evcalc.spec.base import Mass, Speed, Table
+from evcalc.validation import Fraction, Q
 
 
 def _auto_or_count(value: object) -> object:

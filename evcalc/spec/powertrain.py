@@ -6,8 +6,8 @@ from typing import Annotated, Literal
 
 from pydantic import BeforeValidator, Field, StrictBool, StrictInt, WithJsonSchema, field_validator
 
-from evcalc.spec.base import Fraction, Mass, Table
-from evcalc.validation import Q
+from evcalc.spec.base import Mass, Table
+from evcalc.validation import Fraction, Q
 
 Voltage = Annotated[float, Q("voltage", gt=0)]
 
