@@ -65,8 +65,8 @@ def size_json(folder: Path, name: str, battery: dict[str, str]) -> dict:  # type
     return json.loads(out)  # type: ignore[no-any-return]
 
 
-def sweep_rows(folder: Path, *options: str) -> tuple[list[dict[str, str]], float]:
-    """The rows of a sweep of the moped, and the pack its curb mass is taken to hold. [kg]"""
+def sweep_summary(folder: Path, *options: str) -> tuple[list[dict[str, str]], dict]:  # type: ignore[type-arg]
+    """The rows of a sweep of the moped, and its summary (``--json``)."""
     spec = folder / "moped.toml"
     spec.write_text(MOPED)
     out = folder / "rows.csv"
@@ -74,7 +74,13 @@ def sweep_rows(folder: Path, *options: str) -> tuple[list[dict[str, str]], float
         "sweep", str(spec), *options, "--workers", "1", "--json", "-o", str(out)
     )
     assert code in (0, 1), err
-    return read_rows(out), json.loads(summary)["curb_pack_mass_kg"]
+    return read_rows(out), json.loads(summary)
+
+
+def sweep_rows(folder: Path, *options: str) -> tuple[list[dict[str, str]], float]:
+    """The rows of a sweep of the moped, and the pack its curb mass is taken to hold. [kg]"""
+    rows, summary = sweep_summary(folder, *options)
+    return rows, summary["curb_pack_mass_kg"]
 
 
 def check_against_size(row: dict[str, str], size: dict) -> None:  # type: ignore[type-arg]
@@ -215,32 +221,19 @@ def test_fix_sized_with_the_cell_varied_sizes_each_row_s_counts_for_its_cell(
     base cell's 115 in series (483 V, past the window). The counts rest on the cell, so they
     are sized for each row's cell; the motor and ratio stay the base's, and the summary says
     what was fixed."""
-    spec = tmp_path / "moped.toml"
     base = size_json(tmp_path, "base", {})
     cells = [base["pack"]["cell"], "samsung-inr21700-50e"]
     assert cells[0] != cells[1]
-    out = tmp_path / "rows.csv"
-    spec.write_text(MOPED)
-    code, summary, err = invoke(
-        "sweep",
-        str(spec),
-        "--fix-sized",
-        "--vary",
-        f"battery.cell={','.join(cells)}",
-        "--workers",
-        "1",
-        "--json",
-        "-o",
-        str(out),
+    rows, summary = sweep_summary(
+        tmp_path, "--fix-sized", "--vary", f"battery.cell={','.join(cells)}"
     )
-    assert code in (0, 1), err
-    fixed = json.loads(summary)["fixed"]
+    fixed = summary["fixed"]
     assert fixed == {
         "powertrain.motor": base["motor"]["id"],
         "powertrain.gear_ratio": base["gear"]["ratio"],
     }
-    held = json.loads(summary)["curb_pack_mass_kg"]
-    for row, cell in zip(read_rows(out), cells, strict=True):
+    held = summary["curb_pack_mass_kg"]
+    for row, cell in zip(rows, cells, strict=True):
         assert row["cell"] == cell
         text = MOPED.replace(
             'cell = "auto"', f'cell = "{cell}"\ncurb_pack_mass = {held!r}'
@@ -261,25 +254,10 @@ def test_fix_sized_with_the_pack_voltage_varied_sizes_each_row_s_counts(tmp_path
     """A review varied battery.voltage with --fix-sized: both rows kept the base's series
     count, the varied key read by nothing. The counts rest on it; each row's series count is
     the one nearest its voltage (the summary fixes neither count)."""
-    spec = tmp_path / "moped.toml"
-    spec.write_text(MOPED)
-    out = tmp_path / "rows.csv"
-    code, summary, err = invoke(
-        "sweep",
-        str(spec),
-        "--fix-sized",
-        "--vary",
-        "battery.voltage=48 V,60 V",
-        "--workers",
-        "1",
-        "--json",
-        "-o",
-        str(out),
-    )
-    assert code in (0, 1), err
-    fixed = json.loads(summary)["fixed"]
+    rows, summary = sweep_summary(tmp_path, "--fix-sized", "--vary", "battery.voltage=48 V,60 V")
+    fixed = summary["fixed"]
     assert "battery.series" not in fixed and "battery.parallel" not in fixed
     cell = load_catalogue().cell(fixed["battery.cell"])
-    for row, volts in zip(read_rows(out), (48.0, 60.0), strict=True):
+    for row, volts in zip(rows, (48.0, 60.0), strict=True):
         # the count whose nominal voltage is nearest the target
         assert abs(int(row["series"]) * cell.voltage_nominal - volts) <= cell.voltage_nominal / 2
