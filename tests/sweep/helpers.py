@@ -62,3 +62,18 @@ def invoke(*args: str) -> tuple[int, str, str]:
 def read_rows(path: Path) -> list[dict[str, Any]]:
     with path.open(newline="") as handle:
         return list(csv.DictReader(handle))
+
+
+def swept(
+    folder: Path,
+    spec: Path | str,
+    *options: str,
+    workers: str = "1",
+    codes: tuple[int, ...] = (0, 1),
+) -> list[dict[str, Any]]:
+    """The rows of ``evcalc sweep SPEC OPTIONS`` written to ``folder/rows.csv`` (its exit code
+    one of ``codes``)."""
+    out = folder / "rows.csv"
+    code, _, err = invoke("sweep", str(spec), *options, "--workers", workers, "-o", str(out))
+    assert code in codes, err
+    return read_rows(out)

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from tests.conftest import ROOT
-from tests.sweep.helpers import CITY_CAR, FIXED, HELD, invoke, read_rows, write_spec
+from tests.sweep.helpers import CITY_CAR, FIXED, HELD, invoke, read_rows, swept, write_spec
 
 REL = 1e-9
 
@@ -64,21 +64,15 @@ def check_row(row: dict[str, str], expected: dict[str, object]) -> None:
 def test_sizing_keys_go_through_the_pipeline_as_size_does(tmp_path: Path) -> None:
     cells = ["lg-inr21700-m50lt", "molicel-inr21700-p50b"]
     ranges = ["150 km", "200 km", "300 km"]
-    out = tmp_path / "rows.csv"
-    code, _, err = invoke(
-        "sweep",
+    rows = swept(
+        tmp_path,
         str(CITY_CAR),
         "--vary",
         f"battery.cell={','.join(cells)}",
         "--vary",
         f"requirements.range={','.join(ranges)}",
-        "--workers",
-        "1",
-        "-o",
-        str(out),
+        codes=(0,),
     )
-    assert code == 0, err
-    rows = read_rows(out)
     assert len(rows) == 6
     # the curb mass holds the base spec's own pack, as size sizes it: each row carries the
     # difference of its pack, as size does with that pack stated (battery.curb_pack_mass)
@@ -97,21 +91,16 @@ def test_sizing_keys_go_through_the_pipeline_as_size_does(tmp_path: Path) -> Non
 def test_a_fixed_design_goes_through_the_batch_as_size_does(tmp_path: Path, workers: str) -> None:
     base = write_spec(tmp_path, "fixed", FIXED)
     ratios, parallels = ["10.5", "12.5"], ["26", "30", "33"]
-    out = tmp_path / "rows.csv"
-    code, _, err = invoke(
-        "sweep",
+    rows = swept(
+        tmp_path,
         str(base),
         "--vary",
         f"powertrain.gear_ratio={','.join(ratios)}",
         "--vary",
         f"battery.parallel={','.join(parallels)}",
-        "--workers",
-        workers,
-        "-o",
-        str(out),
+        workers=workers,
+        codes=(0,),
     )
-    assert code == 0, err
-    rows = read_rows(out)
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 6
     feasible = set()
     for i, (ratio, parallel) in enumerate((r, p) for r in ratios for p in parallels):
@@ -128,21 +117,14 @@ def test_a_fixed_design_goes_through_the_batch_as_size_does(tmp_path: Path, work
 
 def test_payload_and_series_in_the_batch_as_size_does(tmp_path: Path) -> None:
     base = write_spec(tmp_path, "fixed", FIXED)
-    out = tmp_path / "rows.csv"
-    code, _, err = invoke(
-        "sweep",
+    rows = swept(
+        tmp_path,
         str(base),
         "--vary",
         "vehicle.payload=0 kg:700 kg:350 kg",
         "--vary",
         "battery.series=96,104",
-        "--workers",
-        "1",
-        "-o",
-        str(out),
     )
-    assert code in (0, 1), err
-    rows = read_rows(out)
     assert len(rows) == 6
     for i, (payload, series) in enumerate(
         (w, s) for w in ("0 kg", "350 kg", "700 kg") for s in ("96", "104")
@@ -186,19 +168,7 @@ def test_a_batch_sweep_carries_the_motor_s_mass_beyond_the_curb_mass_s_as_size_d
     motor = load_catalogue().motor("vw-app310")
     held = {"powertrain.curb_motor_mass": '"40 kg"'}
     base = write_spec(tmp_path, "fixed", FIXED | held)
-    out = tmp_path / "rows.csv"
-    code, _, err = invoke(
-        "sweep",
-        str(base),
-        "--vary",
-        "powertrain.gear_ratio=10,11.8",
-        "--workers",
-        "1",
-        "-o",
-        str(out),
-    )
-    assert code in (0, 1), err
-    rows = read_rows(out)
+    rows = swept(tmp_path, str(base), "--vary", "powertrain.gear_ratio=10,11.8")
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 2
     for row, ratio in zip(rows, ["10", "11.8"], strict=True):
         assert float(row["mass_kg"]) == pytest.approx(1609 + 350 + motor.mass - 40, rel=1e-12)
@@ -214,21 +184,15 @@ def test_infeasible_designs_in_the_batch_give_size_s_reasons(tmp_path: Path) -> 
     # strings pass
     base = write_spec(tmp_path, "fixed", FIXED)
     ratios, parallels = ["6", "11.8"], ["12", "30"]
-    out = tmp_path / "rows.csv"
-    code, _, err = invoke(
-        "sweep",
+    rows = swept(
+        tmp_path,
         str(base),
         "--vary",
         f"powertrain.gear_ratio={','.join(ratios)}",
         "--vary",
         f"battery.parallel={','.join(parallels)}",
-        "--workers",
-        "1",
-        "-o",
-        str(out),
+        codes=(0,),
     )
-    assert code == 0, err
-    rows = read_rows(out)
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 4
     reasons, designs = [], []
     for i, (ratio, parallel) in enumerate((r, p) for r in ratios for p in parallels):
@@ -312,21 +276,14 @@ def test_a_coastdown_spec_in_the_batch_as_size_does(tmp_path: Path) -> None:
     coast = coastdown_spec(tmp_path)
     base = tmp_path / "fixed.toml"
     base.write_text(spec_text(FIXED, base=coast))
-    out = tmp_path / "rows.csv"
-    code, _, err = invoke(
-        "sweep",
+    rows = swept(
+        tmp_path,
         str(base),
         "--vary",
         "vehicle.payload=0 kg:700 kg:350 kg",
         "--vary",
         "battery.parallel=28,33",
-        "--workers",
-        "1",
-        "-o",
-        str(out),
     )
-    assert code in (0, 1), err
-    rows = read_rows(out)
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 6
     for i, (payload, parallel) in enumerate(
         (w, p) for w in ("0 kg", "350 kg", "700 kg") for p in ("28", "33")
@@ -351,22 +308,15 @@ def test_a_varied_ratio_outside_the_interval_is_analysed_as_built_as_size_does(
     # its pack judged and the cycle driven, as size gives it for the row's spec (the batch
     # said "no catalogue motor meets the demand", with no pack and no range)
     base = size_figures(CITY_CAR)
-    out = tmp_path / "rows.csv"
-    code, _, err = invoke(
-        "sweep",
+    rows = swept(
+        tmp_path,
         str(CITY_CAR),
         "--fix-sized",
         "--vary",
         "powertrain.gear_ratio=8,10",
         "--vary",
         "battery.parallel=28,30",
-        "--workers",
-        "1",
-        "-o",
-        str(out),
     )
-    assert code in (0, 1), err
-    rows = read_rows(out)
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 4
     for row in rows:
         values = {
@@ -387,9 +337,8 @@ def test_many_vehicle_masses_in_one_chunk_as_size_does(tmp_path: Path) -> None:
     # motor follows the cycle through and one beyond its speed on the cycle's fastest part
     # (driven by the forward simulation); every row what size gives for the row's spec
     base = size_figures(CITY_CAR)
-    out = tmp_path / "rows.csv"
-    code, _, err = invoke(
-        "sweep",
+    rows = swept(
+        tmp_path,
         str(CITY_CAR),
         "--fix-sized",
         "--vary",
@@ -398,13 +347,7 @@ def test_many_vehicle_masses_in_one_chunk_as_size_does(tmp_path: Path) -> None:
         "powertrain.gear_ratio=9.5,11.5",
         "--vary",
         "battery.parallel=24,36",
-        "--workers",
-        "1",
-        "-o",
-        str(out),
     )
-    assert code in (0, 1), err
-    rows = read_rows(out)
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 8
     for row in rows:
         values = {
