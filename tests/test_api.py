@@ -133,3 +133,58 @@ def test_check_judges_the_rules_of_each_spec(tmp_path: Path) -> None:
     outcomes = evcalc.check(CITY, bad)
     assert [o.status for o in outcomes] == ["pass", "error"]
     assert outcomes[1].error_line == 1
+
+
+def _own_mini(folder: Path) -> Path:
+    """A copy of the validation MINI (a spec that fixes its design) and its parts file."""
+    import shutil
+
+    for name in ("mini-cooper-se-2022.toml", "parts.toml"):
+        shutil.copy(ROOT / "validation" / name, folder / name)
+    return folder / "mini-cooper-se-2022.toml"
+
+
+def test_a_batch_reads_a_catalogue_file_again_once_it_has_changed(tmp_path: Path) -> None:
+    # one process, two batches of one spec: between them the spec's catalogue file gives its
+    # motor 10 % less efficiency. The second batch must use the edited figure (a batch's
+    # parts are kept per process; keyed on the file's name alone, they were the old ones)
+    spec = _own_mini(tmp_path)
+    parts = tmp_path / "parts.toml"
+    designs = {"vehicle.payload": [0.0, 100.0]}
+    before = evcalc.check_batch(spec, designs)
+    text = parts.read_text()
+    marker = 'mass = "55 kg"\nefficiency = 0.94\n'
+    assert marker in text  # the MINI's motor entry
+    parts.write_text(text.replace(marker, 'mass = "55 kg"\nefficiency = 0.84\n'))
+    after = evcalc.check_batch(spec, designs)
+    fresh = evcalc.size(spec)
+    assert fresh.cycle is not None
+    for old, new in zip(before, after, strict=True):
+        # a less efficient motor draws more energy per km (0.94 / 0.84 more at the motor)
+        assert new["energy_wh_per_km"] > old["energy_wh_per_km"] * 1.05
+    # the spec's own payload as a batch row is what size gives for the edited file
+    own = evcalc.check_batch(spec, {"vehicle.payload": [fresh.spec.vehicle.payload]})
+    assert own[0]["energy_wh_per_km"] == pytest.approx(fresh.cycle.wh_per_km, rel=1e-9)
+
+
+def test_a_batch_reads_a_cycle_file_again_once_it_has_changed(tmp_path: Path) -> None:
+    # the same for the CSV cycle of a batch: HWFET at its own speeds, then at 0.8 of them, on
+    # a spec that fixes its design (the city car's sizing would change with the cycle)
+    spec = _own_mini(tmp_path)
+    rows = (ROOT / "evcalc" / "cycles" / "data" / "hwfet.csv").read_text().splitlines()
+    header, first = rows[0], rows[1]
+    assert header.split(",")[:2] == ["time_s", "speed_m_per_s"], header
+    trace = tmp_path / "mine.csv"
+    trace.write_text("\n".join(rows) + "\n")
+    designs = {"vehicle.payload": [0.0, 100.0]}
+    before = evcalc.check_batch(spec, designs, cycle=str(trace))
+    slower = [header] + [
+        ",".join([t, f"{0.8 * float(v):.4f}", *rest])
+        for t, v, *rest in (r.split(",") for r in rows[1:])
+    ]
+    assert first.split(",")[0] == "0"
+    trace.write_text("\n".join(slower) + "\n")
+    after = evcalc.check_batch(spec, designs, cycle=str(trace))
+    for old, new in zip(before, after, strict=True):
+        # less drag at 0.8 of the speed: less energy per km (drag is a third of HWFET's)
+        assert new["energy_wh_per_km"] < old["energy_wh_per_km"] * 0.95

@@ -11,7 +11,7 @@ from evcalc.cycles.model import Cycle
 from evcalc.cycles.synthetic import trapezoid_cycle
 from evcalc.errors import InputError
 
-__all__ = ["TrapezoidParameters", "resolve_cycle"]
+__all__ = ["TrapezoidParameters", "cycle_file", "resolve_cycle"]
 
 
 @runtime_checkable
@@ -35,6 +35,19 @@ class TrapezoidParameters(Protocol):
     def repeat(self) -> int: ...
     @property
     def step(self) -> float: ...
+
+
+def cycle_file(value: object, *, spec_file: str, folder: str | Path | None = None) -> Path | None:
+    """The CSV file a cycle value names (relative paths from ``folder``, default the spec's
+    folder), or None for a built-in name or a trapezoid."""
+    if not isinstance(value, str):
+        return None
+    if value.strip().lower() in cycle_names() or not value.lower().endswith(".csv"):
+        return None
+    path = Path(value)
+    if not path.is_absolute():
+        path = Path(folder if folder is not None else Path(spec_file).parent) / path
+    return path
 
 
 def resolve_cycle(
@@ -68,11 +81,9 @@ def resolve_cycle(
         the CSV file, line and column for a bad row.
     """
     if isinstance(value, str):
-        if value.strip().lower() in cycle_names() or not value.lower().endswith(".csv"):
+        path = cycle_file(value, spec_file=spec_file, folder=folder)
+        if path is None:
             return builtin_cycle(value, file=spec_file, key=key)
-        path = Path(value)
-        if not path.is_absolute():
-            path = Path(folder if folder is not None else Path(spec_file).parent) / path
         return load_cycle_csv(path, file=spec_file, key=key)
     if not isinstance(value, TrapezoidParameters):
         raise InputError(

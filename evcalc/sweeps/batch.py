@@ -71,6 +71,11 @@ class _Group:
     pairs: dict[tuple[_Mass, float], Design] = field(default_factory=dict)
     packs: dict[tuple[_Mass, float, int], _PackNeeds] = field(default_factory=dict)
     windows: dict[int, tuple[float, float, float]] = field(default_factory=dict)
+    read: tuple[Path, ...] = ()
+    """The files the group's parts and cycle were read from: the spec's catalogue files, the
+    extra ones and a CSV cycle."""
+    digest: str = ""
+    """:func:`_digest` of ``read`` when they were read."""
 
 
 class _PackNeeds(NamedTuple):
@@ -97,26 +102,47 @@ _KEPT_GROUPS = 8
 _KEPT_PAIRS = 4096
 
 
+def _digest(files: tuple[Path, ...]) -> str:
+    """A SHA-256 of the files' names and bytes (a missing file as such)."""
+    h = hashlib.sha256()
+    for path in files:
+        h.update(str(path).encode() + b"\0")
+        try:
+            h.update(hashlib.sha256(path.read_bytes()).digest())
+        except OSError:
+            h.update(b"missing")
+    return h.hexdigest()
+
+
 def _group(chunk: Chunk) -> _Group:
+    """What the chunk's group shares, kept per process while the files it was read from hold
+    the same bytes: a catalogue or cycle file edited between two sweeps of one process (the
+    Python API) is read again, never answered from the old parts."""
     text = json.dumps([chunk.base, chunk.group, chunk.spec_file, chunk.catalogues], default=str)
     key = hashlib.sha256(text.encode()).hexdigest()
     found = _GROUPS.get(key)
-    if found is not None:
+    if found is not None and _digest(found.read) == found.digest:
         _GROUPS.move_to_end(key)
         return found
     from evcalc.catalogue.arrays import cell_arrays, motor_arrays
     from evcalc.catalogue.loader import load_catalogue
+    from evcalc.cycles.resolve import cycle_file
     from evcalc.pipeline import catalogue_files
 
     spec = parse_spec(substituted(chunk.base, chunk.group), chunk.spec_file)
     extra = [Path(f) for f in chunk.catalogues]
-    catalogue = load_catalogue(catalogue_files(spec, chunk.spec_file, extra))
+    files = catalogue_files(spec, chunk.spec_file, extra)
+    csv = cycle_file(spec.requirements.cycle, spec_file=chunk.spec_file)
+    read = (*files, *([] if csv is None else [csv]))
+    digest = _digest(read)
+    catalogue = load_catalogue(files)
     assert isinstance(spec.powertrain.motor, str)
     motor = catalogue.motor(spec.powertrain.motor, file=chunk.spec_file, key="powertrain.motor")
     cell = catalogue.cell(spec.battery.cell, file=chunk.spec_file, key="battery.cell")
     group = _Group(
         spec, chunk.spec_file, extra, motor, cell, motor_arrays([motor]), cell_arrays([cell])
     )
+    group.read, group.digest = read, digest
     _GROUPS[key] = group
     while len(_GROUPS) > _KEPT_GROUPS:
         _GROUPS.popitem(last=False)
