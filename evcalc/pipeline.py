@@ -643,10 +643,7 @@ def designs_at_ratios(
     choices = choose_at(spec, base.demand, motor, at, vehicle.traction, cycle, vehicle.cells, drive)
     # each design fixes its ratio (the batch's rows set it): analysed as built, as size does
     # for the row's spec, even where the group's spec leaves the ratio "auto"
-    own = spec.model_copy(
-        update={"powertrain": spec.powertrain.model_copy(update={"gear_ratio": float(at[0])})}
-    )
-    choices = as_built(own, base.demand, choices, at, cycle, drive)
+    choices = as_built(spec, base.demand, choices, at, cycle, drive, fixed=True)
     designs = [
         replace(
             base,

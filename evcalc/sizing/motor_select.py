@@ -557,13 +557,18 @@ def as_built(
     ratios: Array,
     cycle: Cycle | None,
     drive: Drive | None = None,
+    *,
+    fixed: bool | None = None,
 ) -> list[MotorChoice]:
     """The spec's own motor at each of its own ``ratios`` where the motor step rejects it:
     a design to analyse, not only to size (its pack is sized or judged and it is driven over
     the cycle). Each such choice says what the motor through that ratio misses
     (:attr:`MotorChoice.misses`); the motor's performance against the requirements is judged
-    as for any chosen motor. Choices the step accepted are returned as they are."""
-    if not fixed_motor(spec):
+    as for any chosen motor. Choices the step accepted are returned as they are.
+
+    ``fixed``: whether the designs fix their motor and ratio (default: whether the spec does,
+    :func:`fixed_motor`; a sweep's batch rows each fix the ratio the spec may leave "auto")."""
+    if not (fixed_motor(spec) if fixed is None else fixed):
         return choices
     count = spec.powertrain.motor_count
     rejected = [k for k, c in enumerate(choices) if c.motor is None and c.candidates]
