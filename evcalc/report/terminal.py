@@ -319,10 +319,10 @@ def render_motor(design: Design, console: Printer, shown: int = 6) -> None:
 
 
 def render_notes(findings: Iterable[Finding], console: Printer) -> None:
-    """Each warning among ``findings`` as a note (a violation is the verdict's)."""
+    """Each warning among ``findings`` (a violation is the verdict's)."""
     for f in findings:
         if f.severity == "warning":
-            console.print(f"[yellow]Note[/]: {esc(f.message)}.")
+            console.print(f"[yellow]Warning[/]: {esc(f.message)}.")
 
 
 def render_pack(design: Design, console: Printer) -> None:
@@ -454,7 +454,11 @@ def render_verdict(design: Design, console: Printer, failed_rules: list[str] | N
         return
     if design.feasible:
         if "motor" in design.steps:
-            console.print("[bold green]Feasible[/]: every requirement is met by the design above.")
+            warned = sum(f.severity == "warning" for f in design.findings)
+            but = "" if not warned else f", with {warned} warning{'s' * (warned > 1)} above"
+            console.print(
+                f"[bold green]Feasible[/]: every requirement is met by the design above{but}."
+            )
         else:
             shown = ", ".join(design.steps)
             console.print(

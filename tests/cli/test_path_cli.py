@@ -59,7 +59,7 @@ def test_the_text_report_names_each_wheel_and_the_verdict() -> None:
         assert words in result.output
     # the pack's warning (72 V, 20 cells in series: the controller's 57.6 V minimum is 2.88 V
     # per cell, above the 2.5 V cut-off) is printed as evcalc size prints it, not only in JSON
-    assert "Note: the controller's minimum 57.6 V (2.88 V per cell)" in result.output
+    assert "Warning: the controller's minimum 57.6 V (2.88 V per cell)" in result.output
 
 
 @pytest.mark.slow

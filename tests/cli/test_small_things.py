@@ -178,3 +178,20 @@ def test_every_command_says_what_it_does_with_an_example(command: list[str]) -> 
     assert code == 0
     example = [line for line in out.splitlines() if "Example: evcalc" in line]
     assert example and command[0] in example[0]
+
+
+def test_a_feasible_verdict_counts_the_warnings_the_report_shows() -> None:
+    # the warnings (severity "warning" in --json) are printed as "Warning:" lines, and the
+    # verdict counts them: a "Feasible" that rests on an assumption says so where it is read
+    import re
+
+    spec = str(ROOT / "specs" / "city-car.toml")
+    code, out, _ = run("size", spec)
+    assert code == 0
+    shown = [line for line in out.splitlines() if line.startswith("Warning: ")]
+    verdict = re.search(r"Feasible: every requirement is met by the design above, with (\d+)", out)
+    assert verdict is not None and int(verdict.group(1)) == len(shown) >= 1
+    assert any("battery.curb_pack_mass" in line for line in out.replace("\n  ", " ").split("\n"))
+    code, js, _ = run("size", spec, "--json")
+    warned = [f for f in json.loads(js)["findings"] if f["severity"] == "warning"]
+    assert len(warned) == len(shown)
