@@ -97,7 +97,8 @@ def summary_text(
         said = ", ".join(
             f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in fixed.items()
         )
-        text += f"fixed as the base spec sized them: {said or 'nothing (every key varied)'}\n"
+        said = said or "nothing (the spec fixes or the sweep varies every key)"
+        text += f"fixed as the base spec sized them: {said}\n"
     if held_pack is not None:
         text += (
             f"the curb mass holds the base spec's pack, {held_pack:.4g} kg (battery.curb_pack_mass "

@@ -5,6 +5,7 @@ base spec's data (:func:`set_path`) before its rows are built."""
 from __future__ import annotations
 
 import copy
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -65,8 +66,8 @@ def fix_sized(
     varied: set[str],
 ) -> tuple[dict[str, Any], Design]:
     """Size the base spec once; fix its motor, ratio, cell and counts where neither they nor
-    what they rest on (:data:`FIXED_WITH`) are varied. The keys fixed, and the design
-    sized."""
+    what they rest on (:data:`FIXED_WITH`) are varied. The keys sizing chose and the sweep
+    fixed (not those the spec fixes itself), and the design sized."""
     from evcalc.pipeline import SIZE_STEPS, run
 
     design = run(spec, spec_file, SIZE_STEPS, extra)
@@ -92,7 +93,21 @@ def fix_sized(
     }
     for key, value in kept.items():
         set_path(base, key, value, key)
-    return kept, design
+    own = {
+        "powertrain.motor": spec.powertrain.motor,
+        "powertrain.gear_ratio": spec.powertrain.gear_ratio,
+        "battery.cell": spec.battery.cell,
+        "battery.series": spec.battery.series,
+        "battery.parallel": spec.battery.parallel,
+    }
+    return {k: v for k, v in kept.items() if not _same(own[k], v)}, design
+
+
+def _same(given: object, sized: object) -> bool:
+    """Whether the spec's own value is the one sizing gave (the spec fixed it)."""
+    if isinstance(given, float) and isinstance(sized, float):
+        return math.isclose(given, sized, rel_tol=1e-12)
+    return given == sized
 
 
 HELD_KEYS = ("battery.pack_in_curb_mass", "battery.curb_pack_mass")

@@ -17,6 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from evcalc.catalogue.loader import load_catalogue
+from tests.conftest import ROOT
 from tests.sweep.helpers import invoke, read_rows
 
 MOPED = """\
@@ -228,10 +229,9 @@ def test_fix_sized_with_the_cell_varied_sizes_each_row_s_counts_for_its_cell(
         tmp_path, "--fix-sized", "--vary", f"battery.cell={','.join(cells)}"
     )
     fixed = summary["fixed"]
-    assert fixed == {
-        "powertrain.motor": base["motor"]["id"],
-        "powertrain.gear_ratio": base["gear"]["ratio"],
-    }
+    # the ratio as sized; the motor is the moped spec's own, so not among what was fixed
+    assert fixed == {"powertrain.gear_ratio": base["gear"]["ratio"]}
+    assert base["motor"]["id"] == "qs-motor-205-50h-v3-hub"
     held = summary["curb_pack_mass_kg"]
     for row, cell in zip(rows, cells, strict=True):
         assert row["cell"] == cell
@@ -261,3 +261,20 @@ def test_fix_sized_with_the_pack_voltage_varied_sizes_each_row_s_counts(tmp_path
     for row, volts in zip(rows, (48.0, 60.0), strict=True):
         # the count whose nominal voltage is nearest the target
         assert abs(int(row["series"]) * cell.voltage_nominal - volts) <= cell.voltage_nominal / 2
+
+
+def test_fix_sized_names_only_what_sizing_chose(tmp_path: Path) -> None:
+    """A user trial swept a car whose spec fixes motor, ratio, cell and series with
+    --fix-sized: the summary said 'fixed as the base spec sized them: ... gear_ratio = 7.412,
+    battery.series = 96', which the spec had fixed itself. Only what sizing chose is named."""
+    import shutil
+
+    for name in ("mini-cooper-se-2022.toml", "parts.toml"):
+        shutil.copy(ROOT / "validation" / name, tmp_path / name)
+    spec = str(tmp_path / "mini-cooper-se-2022.toml")
+    args = ["sweep", spec, "--fix-sized", "--vary", "battery.parallel=1:2:1"]
+    code, out, _ = invoke(*args, "-o", str(tmp_path / "rows.csv"))
+    assert code in (0, 1)
+    assert "fixed as the base spec sized them: nothing (the spec fixes or the sweep" in out
+    code, js, _ = invoke(*args, "--json", "-o", str(tmp_path / "rows2.csv"))
+    assert json.loads(js)["fixed"] == {}
