@@ -138,8 +138,13 @@ def describe(kind: str) -> str:
     what, example, table = _UNITS[kind]
     if not table:
         return f"{what} (e.g. {example})"
-    bare = _BARE.get(kind) or "in " + next(u for u, factor in table.items() if factor == 1.0)
-    return f'{what} {bare} or a string with units (e.g. "{example}")'
+    return f'{what} {_bare(kind)} or a string with units (e.g. "{example}")'
+
+
+def _bare(kind: str) -> str:
+    """How a bare number of this kind is read: "in m/s", "as a fraction (0.1 for 10 %)"."""
+    table = _UNITS[kind][2]
+    return _BARE.get(kind) or "in " + next(u for u, factor in table.items() if factor == 1.0)
 
 
 def _normalise(unit: str) -> str:
@@ -165,7 +170,7 @@ def _kind_of(unit: str) -> str | None:
     return None
 
 
-def parse_quantity(value: object, kind: str) -> float:
+def parse_quantity(value: object, kind: str, *, text: bool = True) -> float:
     """Read a quantity as an SI float.
 
     Parameters
@@ -174,6 +179,11 @@ def parse_quantity(value: object, kind: str) -> float:
         A number (already in the SI unit of ``kind``) or a string "number unit".
     kind
         One of the keys of the unit table (``"mass"``, ``"speed"``, ...).
+    text
+        Whether a number may come as a string without a unit, read in SI: a command-line
+        option's value is text, so "50000" there is the plain number. A file's value (a spec,
+        a catalogue: ``text=False``) is a number or a string with units, and a number in
+        quotes with no unit ("165" for a top speed, as likely km/h as m/s) is refused.
 
     Returns
     -------
@@ -200,7 +210,13 @@ def parse_quantity(value: object, kind: str) -> float:
     number = float(match.group(1))
     unit = match.group(2)
     if not unit:
-        return number
+        if text or not _UNITS[kind][2]:  # a kind without units (a count): as written
+            return number
+        example = _UNITS[kind][1].split(" ", 1)[1]
+        raise UnitError(
+            f"'{value.strip()}' has no unit; expected {_UNITS[kind][0]} {_bare(kind)}, "
+            f'unquoted, or a string with units (e.g. "{match.group(1)} {example}")'
+        )
     if kind == "slope":
         angle = _lookup("angle", unit)
         if angle is not None:

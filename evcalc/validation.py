@@ -98,7 +98,7 @@ def _checker(
 ) -> Callable[[object], float]:
     def parse(value: object) -> float:
         try:
-            number = parse_quantity(value, kind)
+            number = parse_quantity(value, kind, text=False)
         except UnitError as exc:
             raise ValueError(str(exc)) from None
         ok = (

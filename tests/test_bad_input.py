@@ -376,11 +376,12 @@ def test_a_boolean_given_is_echoed_as_toml_writes_it(tmp_path: Path) -> None:
 
 def test_wheels_that_would_overlap_are_an_input_error(tmp_path: Path) -> None:
     # a user trial: wheel_radius = "235" (metres, bare) was a note and 16 failing rules, exit 1
-    path = spec_with(tmp_path, CITY_CAR.replace('wheel_radius = "0.30 m"', 'wheel_radius = "235"'))
+    # (a number in quotes has no unit and is refused as such: the plain number here)
+    path = spec_with(tmp_path, CITY_CAR.replace('wheel_radius = "0.30 m"', "wheel_radius = 235"))
     code, _, err = run("size", path)
     assert code == 2
     assert err.strip() == (
-        f'evcalc: error: {path}: vehicle.wheel_radius: given "235"; read as 235 m; expected at '
+        f"evcalc: error: {path}: vehicle.wheel_radius: given 235; read as 235 m; expected at "
         "most half the wheelbase (1.58 m): front and rear wheels would overlap (the rolling "
         "radius, not the diameter)"
     )
@@ -421,3 +422,27 @@ def test_a_pack_voltage_beside_a_fixed_series_count_is_refused(tmp_path: Path) -
     assert result.exit_code == 2
     assert "battery" in result.stderr and "expected voltage or series, not both" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("line", "key", "unit"),
+    [
+        ('top_speed = "165"', "requirements.top_speed", '"165 km/h"'),
+        ('curb_mass = "1609"', "vehicle.curb_mass", '"1609 kg"'),
+    ],
+)
+def test_a_number_in_quotes_without_a_unit_is_an_input_error(
+    tmp_path: Path, line: str, key: str, unit: str
+) -> None:
+    # a user trial: top_speed = "165" was read as 165 m/s (594 km/h), a class warning and a
+    # 1.2 MW infeasible design, exit 1. A spec's quantity is a plain number in SI or a string
+    # with units; a quoted number without one is neither, and is refused (exit 2)
+    name = line.split(" = ")[0]
+    text = "\n".join(line if row.startswith(f"{name} = ") else row for row in CITY_CAR.splitlines())
+    assert line in text
+    path = spec_with(tmp_path, text)
+    code, _, err = run("size", path)
+    assert code == 2
+    given = line.split(" = ")[1]
+    assert f"{key}: given {given}; '{given.strip(chr(34))}' has no unit" in err
+    assert f"or a string with units (e.g. {unit})" in err
