@@ -272,15 +272,29 @@ class Claims:
     feasible: bool
     reasons: tuple[str, ...]
     rules: tuple[str, ...]
+    accel: tuple[float, float, float] | None = None
+    """The 0-to-v claim: its target speed, evcalc's time as built and the maker's. [m/s, s]"""
+    top: tuple[float, float] | None = None
+    """The top speed sustained on the flat as built, and the maker's. [m/s]"""
 
 
 @cache
 def claims(spec: Path) -> Claims:
-    """``evcalc size`` on the spec as built: which of the maker's claims it misses."""
+    """``evcalc size`` on the spec as built: which of the maker's claims it misses, and its
+    0-to-v time and sustained top speed beside the maker's."""
     import evcalc
 
     design = evcalc.size(spec)
-    return Claims(bool(design.feasible), tuple(design.reasons), failing_rules(design))
+    perf, req = design.performance, design.spec.requirements
+    accel = top = None
+    if perf is not None:
+        acc = req.acceleration
+        if acc is not None and acc.to is not None and acc.time is not None:
+            if perf.accel_time is not None:
+                accel = (acc.to, perf.accel_time, acc.time)
+        sustained = perf.top_speed if perf.sustained_top_speed is None else perf.sustained_top_speed
+        top = (sustained, req.top_speed)
+    return Claims(bool(design.feasible), tuple(design.reasons), failing_rules(design), accel, top)
 
 
 @cache
@@ -413,6 +427,23 @@ verdicts (`evcalc size` then exits 1).
 feasible |
 |---|---|---|---|---|---|---|"""
 
+CLAIMS = """
+## As built, against the maker's acceleration and top speed
+
+`evcalc size` on each spec as built (its own motor, ratio and pack), beside the maker's
+claims it is asked to meet: the 0-to-v time on the motor's peak envelope through its own
+ratio, at the mass the claim is made at (`requirements.acceleration.mass`), with evcalc's
+default road friction and rotating-mass estimate; and the top speed sustained on the flat on
+the motor's continuous envelope, within its maximum speed (where a motor's continuous rating
+or maximum speed is an estimate of its entry, the figure rests on it: the vehicles' own
+sections say which). What each misses is in "As built, against the maker's claims" below.
+The 0-to-v model is held to makers' and road tests' times of five cars with their own
+motors and ratios, within 5 %, by tests/sizing/test_acceleration_makers.py.
+
+| vehicle | 0-to-v, evcalc | maker | difference | top speed km/h, evcalc | maker | difference |
+|---|---|---|---|---|---|---|"""
+
+
 NOT_MODELLED = """
 ## Not modelled, and why
 
@@ -466,6 +497,18 @@ def markdown() -> str:
             f"({vehicle.maker_pack_kwh:g}) | {_pct(dp)} {_mark(dp, SIZING_TOLERANCE)} "
             f"| {design.verdict if design.feasible else 'no'} |"
         )
+    lines += CLAIMS.splitlines()
+    for vehicle in vehicles():
+        built = claims(vehicle.spec)
+        accel = top = "- | - | -"
+        if built.accel is not None:
+            to, ours, maker = built.accel
+            share = _pct(difference(ours, maker))
+            accel = f"{to * 3.6:.0f} km/h: {ours:.2f} s | {maker:g} s | {share}"
+        if built.top is not None:
+            ours_v, maker_v = built.top
+            top = f"{ours_v * 3.6:.1f} | {maker_v * 3.6:g} | {_pct(difference(ours_v, maker_v))}"
+        lines.append(f"| {vehicle.name} | {accel} | {top} |")
     lines += NOT_MODELLED.splitlines()
     for left in not_modelled():
         lines.append(f"| {left.name} | {left.kind} | {left.why} |")

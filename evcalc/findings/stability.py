@@ -258,7 +258,17 @@ def _motor_unsettled(f: Finding) -> str:
 def _top_speed(f: Finding) -> str:
     return "the chosen motor sustains only {} km/h on the flat (needs {} km/h)".format(
         *apart(figure(f.value) / KMH, figure(f.limit) / KMH)
-    )
+    ) + resting_words(f)
+
+
+def resting_words(f: Finding) -> str:
+    """What a motor's shortfall rests on, where it is worth saying: its maximum speed through
+    the ratio, and the figures of its entry that are estimates ("" for neither)."""
+    out = ", at its maximum speed" if f.facts.get("at_max_speed") else ""
+    estimated = f.facts.get("estimated") or ()
+    if estimated:
+        out += f" (resting on the entry's estimated {', '.join(estimated)})"
+    return out
 
 
 @writes(
@@ -273,7 +283,7 @@ def _burst_top_speed(f: Finding) -> str:
     return (
         "the chosen motor reaches only {} km/h on the flat in a burst on its peak envelope "
         "(needs {} km/h)".format(*apart(figure(f.value) / KMH, figure(f.limit) / KMH))
-    )
+    ) + resting_words(f)
 
 
 @writes(
@@ -287,7 +297,7 @@ def _burst_top_speed(f: Finding) -> str:
 def _grade_speed(f: Finding) -> str:
     return "the chosen motor sustains the grade at only {} km/h (needs {} km/h)".format(
         *apart(figure(f.value) / KMH, figure(f.limit) / KMH)
-    )
+    ) + resting_words(f)
 
 
 @writes(
@@ -306,4 +316,7 @@ def _accel_time(f: Finding) -> str:
         else "never reaches"  # the road load outgrows the motor's force on the way
     )
     rollout = rollout_words(f.facts.get("rollout"))
-    return f"the chosen motor {needs} the target speed{rollout} (allowed {allowed} s)"
+    return (
+        f"the chosen motor {needs} the target speed{rollout} (allowed {allowed} s)"
+        + resting_words(f)
+    )

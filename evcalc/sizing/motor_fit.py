@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -337,6 +337,10 @@ class Performance(NamedTuple):
     accel_rollout: float | None = None
     """The distance travelled before ``accel_time`` starts (``requirements.acceleration.
     rollout``; None without a 0-to-v requirement). [m]"""
+    max_speed_at: float | None = None
+    """The vehicle speed at the motor's maximum speed through the ratio. [m/s]"""
+    estimated: tuple[str, ...] = ()
+    """The motor entry's estimated figures (its ``estimated``)."""
 
 
 def performances(
@@ -377,6 +381,8 @@ def performances(
             float(sustained[k]),
             req.burst_top_speed,
             rollout,
+            motor.max_speed * spec.vehicle.wheel_radius / float(i[k]),
+            motor.estimated,
         )
         for k in range(len(i))
     ]
@@ -438,16 +444,46 @@ def shortfalls(perf: Performance) -> list[Finding]:
     # the top speed is a sustained requirement: judged on the continuous envelope when known
     top = perf.top_speed if perf.sustained_top_speed is None else perf.sustained_top_speed
     if top < perf.top_speed_needed * 0.999:
-        out.append(Finding("motor.top-speed", top, perf.top_speed_needed))
+        facts = _rests(perf, top, _CONTINUOUS)
+        out.append(Finding("motor.top-speed", top, perf.top_speed_needed, facts))
     burst = perf.burst_top_speed_needed
     if burst is not None and perf.top_speed < burst * 0.999:
-        out.append(Finding("motor.burst-top-speed", perf.top_speed, burst))
+        facts = _rests(perf, perf.top_speed, _PEAK)
+        out.append(Finding("motor.burst-top-speed", perf.top_speed, burst, facts))
     if perf.grade_speed is not None and perf.grade_speed_needed is not None:
         if perf.grade_speed < perf.grade_speed_needed * 0.999:
-            out.append(Finding("motor.grade-speed", perf.grade_speed, perf.grade_speed_needed))
+            facts = _rests(perf, perf.grade_speed, _CONTINUOUS)
+            out.append(
+                Finding("motor.grade-speed", perf.grade_speed, perf.grade_speed_needed, facts)
+            )
     if perf.accel_time is not None and perf.accel_time_needed is not None:
         if perf.accel_time > perf.accel_time_needed * 1.001:
-            facts = {"rollout": perf.accel_rollout or 0.0}
+            facts = {"rollout": perf.accel_rollout or 0.0} | _rests(perf, None, _LAUNCH)
             time, needed = perf.accel_time, perf.accel_time_needed
             out.append(Finding("motor.acceleration-time", time, needed, facts))
     return out
+
+
+_PEAK = ("peak_torque", "peak_power", "base_speed", "torque_curve")
+"""The figures of a motor entry its peak envelope rests on."""
+_CONTINUOUS = ("rated_torque", "rated_power", "base_speed", *_PEAK)
+"""Those of its continuous envelope (never above the peak one)."""
+_LAUNCH = (*_PEAK, "rotor_inertia")
+"""Those a 0-to-v time rests on (the rotors spin up with the vehicle)."""
+
+
+def _rests(perf: Performance, speed: float | None, envelope: tuple[str, ...]) -> dict[str, Any]:
+    """What a shortfall rests on: ``at_max_speed`` where the speed reached is the motor's
+    maximum speed through the ratio (within the step of :func:`flat_top_speeds`' grid of
+    2001 speeds; else the envelope's figures), and which of the figures it rests on the entry
+    marks as estimates (``estimated``), so that a verdict that rests on an estimate says so."""
+    capped = (
+        speed is not None
+        and perf.max_speed_at is not None
+        and speed >= perf.max_speed_at * (1.0 - 1e-3)
+    )
+    fields = ("max_speed",) if capped else envelope
+    facts: dict[str, Any] = {"estimated": tuple(f for f in fields if f in perf.estimated)}
+    if speed is not None:
+        facts["at_max_speed"] = capped
+    return facts

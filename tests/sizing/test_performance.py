@@ -127,3 +127,32 @@ def test_a_burst_short_of_its_requirement_is_a_shortfall() -> None:
     assert found.code == "motor.burst-top-speed" and found.value == pytest.approx(50.0)
     assert found.limit == pytest.approx(55.0) and found.key == "requirements.burst_top_speed"
     assert shortfalls(perf._replace(burst_top_speed_needed=50.0)) == []
+
+
+def test_a_shortfall_says_when_it_rests_on_an_estimated_figure() -> None:
+    # a user trial: a car as built came out infeasible on its catalogue motor's estimated
+    # maximum speed, and the verdict did not say so. The sustained top speed at the motor's
+    # maximum speed through the ratio is that speed (v = w_max r / i); a shortfall there
+    # names it, and the entry's estimate it rests on
+    from evcalc.sizing.motor_fit import Performance
+
+    w_max, r, i = 1100.0, 0.3, 10.0  # rad/s, m, -
+    cap = w_max * r / i  # 33.0 m/s
+    capped = Performance(
+        cap, 34.0, None, None, None, None, cap, max_speed_at=cap, estimated=("max_speed", "mass")
+    )
+    (found,) = shortfalls(capped)
+    assert found.facts["at_max_speed"] is True and found.facts["estimated"] == ("max_speed",)
+    assert found.message.endswith(
+        ", at its maximum speed (resting on the entry's estimated max_speed)"
+    )
+    # short of the cap (the continuous envelope's power binds): no max speed, and only the
+    # envelope's estimated figures
+    powered = capped._replace(sustained_top_speed=30.0, estimated=("max_speed", "rated_power"))
+    (found,) = shortfalls(powered)
+    assert found.facts["at_max_speed"] is False
+    assert found.facts["estimated"] == ("rated_power",)
+    assert "maximum speed" not in found.message
+    # published figures only: the sentence as before
+    (found,) = shortfalls(powered._replace(estimated=()))
+    assert found.message.endswith("(needs 122.4 km/h)")
