@@ -36,6 +36,10 @@ MAX_POWER_PER_MASS = 2000.0
 """Above this, a demand past any road vehicle. [W/kg]"""
 MAX_TOP_SPEED = 600.0 * KMH
 """Above this, faster than any wheeled electric vehicle. [m/s]"""
+MAX_ROLLING_RESISTANCE = 0.4
+"""Above this, more than any tyre rolls with: 0.2-0.4 for a car tyre on loose sand, against
+0.01-0.015 for ordinary car tyres on concrete or new asphalt (The Engineering ToolBox,
+'Rolling Resistance'). [-]"""
 
 # the requirement each operating point comes from, for "check ..."
 _POINT_KEYS = {
@@ -78,6 +82,12 @@ def implausible(spec: Spec, demand: Demand) -> list[str]:
                 f"vehicle (the fastest electric cars: about 1 kW/kg); check "
                 f"{_point_keys(spec, point.name)}"
             )
+    f0 = v.rolling_resistance
+    if f0 is not None and f0 > MAX_ROLLING_RESISTANCE:
+        notes.append(
+            f"a rolling resistance of {_g(f0)} is more than any tyre rolls with (a car tyre on "
+            "loose sand: 0.2-0.4; on asphalt: 0.01-0.015); check vehicle.rolling_resistance"
+        )
     if spec.requirements.top_speed > MAX_TOP_SPEED:
         notes.append(
             f"a top speed of {_g(spec.requirements.top_speed / KMH)} km/h is faster than any "

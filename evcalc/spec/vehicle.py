@@ -3,7 +3,7 @@
 import math
 from typing import Annotated, Literal, get_args
 
-from pydantic import ConfigDict, Field, StrictInt, model_validator
+from pydantic import ConfigDict, Field, StrictInt, field_validator, model_validator
 from pydantic.config import JsonDict
 
 from evcalc.spec.base import Length, Mass, Speed, Table
@@ -110,6 +110,18 @@ class Vehicle(Table):
     rolling_resistance_speed: Speed | None = Field(
         default=None, description="f = f0 (1 + (v / v_ref)^2) when given"
     )
+
+    @field_validator("rolling_resistance", mode="before")
+    @classmethod
+    def _per_tonne(cls, value: object) -> object:
+        # a tyre label's rolling resistance is in kg/t (N/kN): 8.5 there is 0.0085 here
+        if isinstance(value, int | float) and not isinstance(value, bool) and 1 <= value < 1000:
+            raise ValueError(
+                f"expected a coefficient, not negative and below 1 (a tyre label's {value:g} "
+                f"kg/t, or N/kN, is {value / 1000:g})"
+            )
+        return value
+
     coastdown: Coastdown | None = Field(
         default=None,
         description="the road load as a coastdown's A, B and C, in place of "

@@ -74,6 +74,8 @@ def test_a_one_gram_car_is_implausible(tmp_path: Path) -> None:
         ('frontal_area = "2.6 m^2"', 'frontal_area = "2600 m^2"', "lighter than any vehicle"),
         ('curb_mass = "1609 kg"', 'curb_mass = "1609 t"', "heavier than any vehicle"),
         ('top_speed = "120 km/h"', 'top_speed = "700 km/h"', "faster than any wheeled"),
+        # a user trial: 0.85 was taken, 13 kN of rolling force, and no word of it
+        ("rolling_resistance = 0.018", "rolling_resistance = 0.85", "more than any tyre rolls"),
         # 500 m/s^2 at the 9.26 m/s base speed: 9.9 MW at the wheels, 5 kW/kg
         (
             'acceleration = { to = "100 km/h", time = "12 s" }',
@@ -216,3 +218,19 @@ def test_a_wheel_radius_past_any_car_s_is_warned(tmp_path: Path) -> None:
     result = runner.invoke(app, ["size", str(ROOT / "specs" / "city-car.toml"), "--json"])
     codes = [f["code"] for f in json.loads(result.stdout)["findings"]]
     assert "demand.class-wheel-radius" not in codes
+
+
+def test_loose_sand_is_not_implausible(tmp_path: Path) -> None:
+    # 0.4, a car tyre on loose sand (the bound's source), is a vehicle that exists
+    text = CITY_CAR.replace("rolling_resistance = 0.018", "rolling_resistance = 0.4")
+    assert not any("rolling" in note for note in notes(text, tmp_path))
+
+
+def test_a_tyre_label_s_figure_is_refused_with_its_conversion(tmp_path: Path) -> None:
+    # a user trial wrote a tyre label's 8.5 kg/t: refused as "below 1", with no hint
+    path = tmp_path / "label.toml"
+    path.write_text(CITY_CAR.replace("rolling_resistance = 0.018", "rolling_resistance = 8.5"))
+    result = CliRunner().invoke(app, ["size", str(path)], env={"COLUMNS": "200"})
+    assert result.exit_code == 2
+    assert "vehicle.rolling_resistance: given 8.5" in result.stderr
+    assert "a tyre label's 8.5 kg/t, or N/kN, is 0.0085" in result.stderr
