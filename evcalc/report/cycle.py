@@ -139,19 +139,22 @@ def render_cycle(check: CycleCheck, console: Printer, shown: int = 8) -> None:
     )
     run = check.result.bank
     back = "the bank's and the pack's" if run is not None and not alone else f"the {store}"
-    t.add_row("regenerated", wh("regen"), f"returned to {back} terminals")
     t.add_row("auxiliary", wh("auxiliary"), "")
-    net = "net: motors in - regen + auxiliary"
     if run is not None and not alone:
         # a hybrid: the bank's terminals give the capacitance's energy less its ESR's heat,
         # and the battery's terminals the rest
         t.add_row("from the bank's capacitance", _wh_text(-float(run.drawn[0])), "its swing")
         t.add_row("bank ESR losses", _wh_text(float(run.loss[0])), "I^2 ESR")
-        net += " - from the bank + its ESR losses"
-    t.add_row(f"at the {store} terminals", wh("electrical"), net)
+    t.add_row(f"at the {store} terminals", wh("electrical"), "the sum of the rows above")
     t.add_row(losses, wh("pack_loss"), "I^2 R" if not alone else "I^2 ESR")
     t.add_row(source, wh("battery"), "", style="bold")
     console.print(t)
+    # a trial read the regeneration as one of the rows the total adds up: it is netted in
+    # them (the motors drew more than the total and gave it back), so it is said beneath
+    console.print(
+        f"Regenerated: {wh('regen')} Wh returned to {back} terminals, netted in the rows "
+        f"above (the motors drew {wh('motor_input')} Wh)."
+    )
     per_km = check.battery_per_m * 1000.0 / WATT_HOUR
     plug = check.plug_wh_per_km
     lines = [

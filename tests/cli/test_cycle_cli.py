@@ -237,3 +237,29 @@ def test_the_plot_shades_every_run_the_check_reports() -> None:
     covered = [(v.start, v.end) for v in runs]
     free = [t + 0.5 for t in range(0, 600) if not any(a <= t + 0.5 <= b for a, b in covered)]
     assert free and not any(a < t < b for t in free for a, b in spans)
+
+
+def test_the_energy_table_s_rows_add_up_to_its_total() -> None:
+    # a user trial added the "regenerated" row to the rows above the total and got 373 Wh
+    # short of it: the regeneration is netted in those rows (the motors drew more and gave it
+    # back), so the table's rows sum to the total and the regeneration is said beneath it
+    import re
+
+    env = {"COLUMNS": "100", "NO_COLOR": "1"}
+    leaf = str(ROOT / "validation" / "nissan-leaf-40kwh.toml")
+    text = runner.invoke(app, ["cycle", leaf, "--cycle", "udds"], env=env).stdout
+    c = json.loads(runner.invoke(app, ["cycle", leaf, "--cycle", "udds", "--json"], env=env).stdout)
+    c = c.get("cycle", c)
+    start = text.index("at the wheels: drag")
+    table = text[start : text.index("at the pack terminals")]
+    found = re.findall(r"\s(-?[0-9][0-9,]*\.?[0-9]*)(?=\s)", table + " ")
+    numbers = [float(x.replace(",", "")) for x in found]
+    row = re.search(r"at the pack terminals\s+([0-9.,]+)", text)
+    assert row is not None
+    total = float(row.group(1).replace(",", ""))
+    assert sum(numbers) == pytest.approx(total, rel=2e-3)  # the rows shown to 4 digits
+    assert total == pytest.approx(c["electrical_wh"], rel=1e-3)
+    said = re.search(r"Regenerated: ([0-9.,]+) Wh", text)
+    assert said is not None
+    assert float(said.group(1).replace(",", "")) == pytest.approx(c["regen_wh"], rel=1e-3)
+    assert c["regen_wh"] > 0.3 * total  # much of UDDS's braking comes back
