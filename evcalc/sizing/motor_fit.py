@@ -466,7 +466,7 @@ def shortfalls(perf: Performance) -> list[Finding]:
 
 _PEAK = ("peak_torque", "peak_power", "base_speed", "torque_curve")
 """The figures of a motor entry its peak envelope rests on."""
-_CONTINUOUS = ("rated_torque", "rated_power", "base_speed", *_PEAK)
+_CONTINUOUS = ("rated_torque", "rated_power", *_PEAK)
 """Those of its continuous envelope (never above the peak one)."""
 _LAUNCH = (*_PEAK, "rotor_inertia")
 """Those a 0-to-v time rests on (the rotors spin up with the vehicle)."""

@@ -368,7 +368,16 @@ def size_pack(
             # pack below the controller's maximum (over-voltage is never allowed) and let its
             # under-voltage cut-off end the discharge
             series = max(1, hi)
-            series_by = f"the most whose full voltage stays within {window[1]:.4g} V"
+            source = controller.source if controller is not None else "estimated"
+            origin = {"spec": "set in the spec", "catalogue": "the motor entry's"}.get(
+                source, f"an estimate: the motor's nominal {motor.voltage:.4g} V +-20 %"
+            )
+            series_by = (
+                f"the most whose full voltage stays within {window[1]:.4g} V: the cells' "
+                f"{cell.voltage_min:.3g}-{cell.voltage_max:.3g} V swing is wider than the "
+                f"controller's {window[0]:.4g}-{window[1]:.4g} V window ({origin}), whose "
+                "minimum then ends the discharge"
+            )
     else:
         raise ValueError("a pack needs a motor, battery.voltage or battery.series")
     if controller is not None:

@@ -108,7 +108,11 @@ def test_the_series_count_is_chosen_within_the_spec_s_window(tmp_path: Path) -> 
     assert isinstance(pack, dict)
     assert pack["cell"] == "lg-inr21700-m50lt"
     assert pack["series"] == math.floor(400 / 4.2) == 95
-    assert pack["series_set_by"] == "the most whose full voltage stays within 400 V"
+    assert pack["series_set_by"] == (
+        "the most whose full voltage stays within 400 V: the cells' 2.5-4.2 V swing is wider "
+        "than the controller's 300-400 V window (set in the spec), whose minimum then ends the "
+        "discharge"
+    )
     assert pack["voltage_max_v"] <= 400.0 + 1e-9
     assert pack["controller_window_v"] == [300.0, 400.0]
 

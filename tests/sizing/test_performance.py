@@ -152,6 +152,9 @@ def test_a_shortfall_says_when_it_rests_on_an_estimated_figure() -> None:
     (found,) = shortfalls(powered)
     assert found.facts["at_max_speed"] is False
     assert found.facts["estimated"] == ("rated_power",)
+    # each figure named once, though both envelopes rest on the base speed
+    (found,) = shortfalls(powered._replace(estimated=("base_speed", "rated_torque")))
+    assert found.facts["estimated"] == ("rated_torque", "base_speed")
     assert "maximum speed" not in found.message
     # published figures only: the sentence as before
     (found,) = shortfalls(powered._replace(estimated=()))
