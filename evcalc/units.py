@@ -141,6 +141,15 @@ def describe(kind: str) -> str:
     return f'{what} {_bare(kind)} or a string with units (e.g. "{example}")'
 
 
+def _with_unit(number: float, kind: str) -> str:
+    """A number as it might be written with the kind's example unit: a fraction or a slope
+    up to 1 as its per cent ("0.92" is "92 %"), else the number itself ("165 km/h")."""
+    unit = _UNITS[kind][1].split(" ", 1)[1]
+    if unit == "%" and abs(number) <= 1.0:
+        return f"{number * 100:.6g} %"
+    return f"{number:.6g} {unit}"
+
+
 def _bare(kind: str) -> str:
     """How a bare number of this kind is read: "in m/s", "as a fraction (0.1 for 10 %)"."""
     table = _UNITS[kind][2]
@@ -170,7 +179,7 @@ def _kind_of(unit: str) -> str | None:
     return None
 
 
-def parse_quantity(value: object, kind: str, *, text: bool = True) -> float:
+def parse_quantity(value: object, kind: str, *, text: bool = False) -> float:
     """Read a quantity as an SI float.
 
     Parameters
@@ -182,8 +191,8 @@ def parse_quantity(value: object, kind: str, *, text: bool = True) -> float:
     text
         Whether a number may come as a string without a unit, read in SI: a command-line
         option's value is text, so "50000" there is the plain number. A file's value (a spec,
-        a catalogue: ``text=False``) is a number or a string with units, and a number in
-        quotes with no unit ("165" for a top speed, as likely km/h as m/s) is refused.
+        a catalogue: the default) is a number or a string with units, and a number in quotes
+        with no unit ("165" for a top speed, as likely km/h as m/s) is refused.
 
     Returns
     -------
@@ -212,10 +221,9 @@ def parse_quantity(value: object, kind: str, *, text: bool = True) -> float:
     if not unit:
         if text or not _UNITS[kind][2]:  # a kind without units (a count): as written
             return number
-        example = _UNITS[kind][1].split(" ", 1)[1]
         raise UnitError(
             f"'{value.strip()}' has no unit; expected {_UNITS[kind][0]} {_bare(kind)}, "
-            f'unquoted, or a string with units (e.g. "{match.group(1)} {example}")'
+            f'unquoted, or a string with units (e.g. "{_with_unit(number, kind)}")'
         )
     if kind == "slope":
         angle = _lookup("angle", unit)

@@ -98,7 +98,7 @@ def _checker(
 ) -> Callable[[object], float]:
     def parse(value: object) -> float:
         try:
-            number = parse_quantity(value, kind, text=False)
+            number = parse_quantity(value, kind)
         except UnitError as exc:
             raise ValueError(str(exc)) from None
         ok = (

@@ -139,3 +139,20 @@ def test_a_fraction_is_read_in_per_cent_too() -> None:
     assert parse_quantity(0.82, "fraction") == pytest.approx(0.82)
     with pytest.raises(UnitError, match="'kg' is a mass unit"):
         parse_quantity("82 kg", "fraction")
+
+
+def test_a_number_in_quotes_has_no_unit_unless_it_is_command_line_text() -> None:
+    # in a file a quantity is a plain number (SI) or a string with units: "165" is neither
+    with pytest.raises(UnitError, match=r"'165' has no unit; expected a speed in m/s"):
+        parse_quantity("165", "speed")
+    # an option's value is always text: there "50000" is the plain number
+    assert parse_quantity("50000", "power", text=True) == pytest.approx(50e3)
+    # the spelling suggested: a fraction or a slope as its per cent, not "0.92 %"
+    with pytest.raises(UnitError, match=r'e\.g\. "92 %"'):
+        parse_quantity("0.92", "fraction")
+    with pytest.raises(UnitError, match=r'e\.g\. "20 %"'):
+        parse_quantity("0.2", "slope")
+    with pytest.raises(UnitError, match=r'e\.g\. "165 km/h"'):
+        parse_quantity("165", "speed")
+    # a kind without units (a count) reads its number as written
+    assert parse_quantity("3", "count") == pytest.approx(3.0)

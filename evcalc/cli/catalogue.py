@@ -45,7 +45,7 @@ def _quantity(option: str, text: str | None, kind: str) -> float | None:
     from evcalc.units import UnitError, parse_quantity
 
     try:
-        return parse_quantity(text, kind)
+        return parse_quantity(text, kind, text=True)
     except UnitError as exc:
         raise UsageError(f'{option}: given "{text}"; {exc}') from None
 

@@ -312,6 +312,15 @@ def _number(text: Any, where: str, end: str) -> tuple[float, str, bool]:
     number = float(match.group(1))
     if not math.isfinite(number):  # 1e999 kg
         raise InputError("expected a finite number", key=f"{where}.{end}", given=text)
+    if not match.group(2):
+        # --vary's FROM:TO:STEP reads a bare end as a number; a string end without a unit was
+        # quoted (a sweep file's table, a TOML table): as in a spec, refused, never read as SI
+        raise InputError(
+            f"'{str(text).strip()}' has no unit; expected a plain number, unquoted, or a "
+            "number with a unit",
+            key=f"{where}.{end}",
+            given=text,
+        )
     return number, match.group(2), False
 
 

@@ -174,6 +174,15 @@ def test_schema_of_the_sweep_file() -> None:
             'vary.vehicle.payload: given "-5 kg"; expected a mass',
         ),
         ('[vary]\n"vehicle.payload" = []\n', "vary.vehicle.payload: an empty list"),
+        # a review: a range's quoted ends without a unit swept 100 and 120 m/s
+        (
+            '[vary]\n"requirements.top_speed" = { from = "100", to = "120", steps = 2 }\n',
+            "vary.requirements.top_speed.from: given \"100\"; '100' has no unit",
+        ),
+        (
+            '[vary]\n"requirements.top_speed" = ["100", "120"]\n',
+            "'100' has no unit",
+        ),
         (
             '[vary]\n"battery.cell" = { chemistry = "unobtainium" }\n',
             "vary.battery.cell: no cell of chemistry 'unobtainium' in the catalogue",
