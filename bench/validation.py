@@ -33,6 +33,7 @@ DEFAULT_CYCLES = ("udds", "hwfet", "wltc3b")
 KM_PER_MILE = 1.609344
 WH_PER_GALLON = 33705.0
 TOLERANCE = 0.10  # as-built energy per km against the official battery-side figure
+ACCEL_TOLERANCE = 0.05  # the 0-to-v model against road-tested times (the makers' test)
 SIZING_TOLERANCE = 0.25  # sized motor power and pack energy against the maker's
 
 
@@ -438,7 +439,11 @@ the motor's continuous envelope, within its maximum speed (where a motor's conti
 or maximum speed is an estimate of its entry, the figure rests on it: the vehicles' own
 sections say which). What each misses is in "As built, against the maker's claims" below.
 The 0-to-v model is held to makers' and road tests' times of five cars with their own
-motors and ratios, within 5 %, by tests/sizing/test_acceleration_makers.py.
+motors and ratios, within 5 %, by tests/sizing/test_acceleration_makers.py; here the claims
+are shown as they are, marked against the same 5 %: a claim may be for another version or
+mass than the spec's (the ID.4's 8.5 s is VW's for the European car), and a maker's top speed
+is often a governed one (the ID.4's 160 km/h), where evcalc gives the speed the motor
+sustains.
 
 | vehicle | 0-to-v, evcalc | maker | difference | top speed km/h, evcalc | maker | difference |
 |---|---|---|---|---|---|---|"""
@@ -503,8 +508,11 @@ def markdown() -> str:
         accel = top = "- | - | -"
         if built.accel is not None:
             to, ours, maker = built.accel
-            share = _pct(difference(ours, maker))
-            accel = f"{to * 3.6:.0f} km/h: {ours:.2f} s | {maker:g} s | {share}"
+            share = difference(ours, maker)
+            accel = (
+                f"{to * 3.6:.0f} km/h: {ours:.2f} s | {maker:g} s | {_pct(share)} "
+                f"{_mark(share, ACCEL_TOLERANCE)}"
+            )
         if built.top is not None:
             ours_v, maker_v = built.top
             top = f"{ours_v * 3.6:.1f} | {maker_v * 3.6:g} | {_pct(difference(ours_v, maker_v))}"

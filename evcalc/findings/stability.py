@@ -310,13 +310,16 @@ def _grade_speed(f: Finding) -> str:
 )
 def _accel_time(f: Finding) -> str:
     time, allowed = apart(figure(f.value), figure(f.limit), digits=3)
-    needs = (
-        f"needs {time} s to"
-        if math.isfinite(figure(f.value))
-        else "never reaches"  # the road load outgrows the motor's force on the way
-    )
+    # never: the road load outgrows the motor's force on the way, or the target lies at or
+    # past the motor's maximum speed through the ratio
+    needs = f"needs {time} s to" if math.isfinite(figure(f.value)) else "never reaches"
     rollout = rollout_words(f.facts.get("rollout"))
-    return (
-        f"the chosen motor {needs} the target speed{rollout} (allowed {allowed} s)"
-        + resting_words(f)
-    )
+    said = f"the chosen motor {needs} the target speed{rollout} (allowed {allowed} s)"
+    if f.facts.get("at_max_speed"):
+        reach = figure(f.facts["max_speed_at"]) / KMH
+        said += f": its maximum speed through the ratio holds it to {reach:.4g} km/h"
+        estimated = f.facts.get("estimated") or ()
+        if estimated:
+            said += f" (resting on the entry's estimated {', '.join(estimated)})"
+        return said
+    return said + resting_words(f)

@@ -195,3 +195,20 @@ def ratio_for_speed(
     The paper [1] eq. 9 with n_wheel = 30 v / (pi r_w) [rpm]: i = n_motor / n_wheel.
     """
     return f64(f64(motor_speed) * f64(wheel_radius) / f64(vehicle_speed))
+
+
+def vehicle_speed(motor_speed: ArrayLike, gear_ratio: ArrayLike, wheel_radius: ArrayLike) -> Array:
+    """Vehicle speed at a motor speed through a ratio, v = w_m r / i (the inverse of
+    :func:`ratio_for_speed` for the speed): at the motor's maximum speed, the fastest the
+    vehicle goes through that ratio. [m/s]
+
+    Parameters
+    ----------
+    motor_speed : array_like
+        Motor angular speed. [rad/s]
+    gear_ratio : array_like
+        Reduction, motor turns per wheel turn. [-]
+    wheel_radius : array_like
+        Rolling radius. [m]
+    """
+    return f64(f64(motor_speed) * f64(wheel_radius) / f64(gear_ratio))

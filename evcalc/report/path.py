@@ -14,7 +14,7 @@ import numpy as np
 from evcalc.findings.record import soc_words
 from evcalc.report.data import finding_dict, pack_fields
 from evcalc.report.sheet import Printer, Sheet, esc, fmt
-from evcalc.report.terminal import render_notes, tie_words
+from evcalc.report.terminal import render_notes, tie_words, warned_words
 from evcalc.robot.sizing import PathDesign
 from evcalc.robot.tipping import DIRECTIONS
 from evcalc.sizing.objective import OBJECTIVES
@@ -283,7 +283,10 @@ def render_path(d: PathDesign, console: Printer) -> None:
     render_notes(d.findings, console)
     console.print("")
     if d.feasible:
-        console.print("[bold green]Feasible[/bold green]: every wheel's motor drives the path.")
+        console.print(
+            "[bold green]Feasible[/bold green]: every wheel's motor drives the path"
+            f"{warned_words(d.findings)}."
+        )
         return
     console.print("[bold red]Infeasible[/bold red]:")
     for reason in d.reasons:

@@ -318,6 +318,13 @@ def render_motor(design: Design, console: Printer, shown: int = 6) -> None:
     console.print("\n".join(lines))
 
 
+def warned_words(findings: Iterable[Finding]) -> str:
+    """What a Feasible verdict adds of the warnings printed above it: ", with 2 warnings
+    above" ("" for none)."""
+    warned = sum(f.severity == "warning" for f in findings)
+    return "" if not warned else f", with {warned} warning{'s' * (warned > 1)} above"
+
+
 def render_notes(findings: Iterable[Finding], console: Printer) -> None:
     """Each warning among ``findings`` (a violation is the verdict's)."""
     for f in findings:
@@ -454,10 +461,9 @@ def render_verdict(design: Design, console: Printer, failed_rules: list[str] | N
         return
     if design.feasible:
         if "motor" in design.steps:
-            warned = sum(f.severity == "warning" for f in design.findings)
-            but = "" if not warned else f", with {warned} warning{'s' * (warned > 1)} above"
             console.print(
-                f"[bold green]Feasible[/]: every requirement is met by the design above{but}."
+                "[bold green]Feasible[/]: every requirement is met by the design above"
+                f"{warned_words(design.findings)}."
             )
         else:
             shown = ", ".join(design.steps)

@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 from evcalc.catalogue.loader import Catalogue
 from evcalc.catalogue.models import MotorEntry
 from evcalc.findings import Finding, messages, violations
+from evcalc.physics import drivetrain
 from evcalc.robot.drive import MotorRun, WheelLoads, drive_motors, rolling, wheel_loads
 from evcalc.robot.pack import PathPack, judge_pack
 from evcalc.robot.path import RobotPath
@@ -225,7 +226,7 @@ def wheel_findings(loads: WheelLoads, run: MotorRun) -> list[Finding]:
 def motors_reach(spec: Spec, motor: MotorEntry, ratio: float) -> float:
     """The speed the wheel motors reach at their maximum speed through ``ratio``: their
     maximum speed times r / i. [m/s]"""
-    return motor.max_speed * spec.vehicle.wheel_radius / ratio
+    return float(drivetrain.vehicle_speed(motor.max_speed, ratio, spec.vehicle.wheel_radius))
 
 
 def top_speed_findings(spec: Spec, motor: MotorEntry, ratio: float) -> list[Finding]:

@@ -290,7 +290,8 @@ def flat_top_speeds(
     falls short (so that a ratio at the end of its feasible interval reaches the needed speed
     to far better than the grid's step). [m/s]"""
     i = np.asarray(ratios, dtype=np.float64)
-    v = np.linspace(0.0, motor.max_speed * spec.vehicle.wheel_radius / i, 2001, axis=-1)
+    fastest = drivetrain.vehicle_speed(motor.max_speed, i, spec.vehicle.wheel_radius)
+    v = np.linspace(0.0, fastest, 2001, axis=-1)
     force = wheel_force(motor, count, i, v, spec, traction_force, continuous)
     surplus = force - np.asarray(resistance(spec, demand.mass, v, slope), dtype=float)
     ok = surplus >= 0.0
@@ -341,6 +342,11 @@ class Performance(NamedTuple):
     """The vehicle speed at the motor's maximum speed through the ratio. [m/s]"""
     estimated: tuple[str, ...] = ()
     """The motor entry's estimated figures (its ``estimated``)."""
+    accel_to: float | None = None
+    """The 0-to-v requirement's target speed (None without one). [m/s]"""
+    curve: bool = False
+    """Whether the entry's peak envelope is its ``torque_curve`` (else its peak torque and
+    power to its base speed)."""
 
 
 def performances(
@@ -354,6 +360,7 @@ def performances(
     """The real top speed (flat and on the grade) and 0-to-v time of the motor at each ratio,
     against the requirements."""
     i = np.asarray(ratios, dtype=np.float64)
+    fastest = drivetrain.vehicle_speed(motor.max_speed, i, spec.vehicle.wheel_radius)
     req = spec.requirements
     flat = traction_force(0.0)
     top = flat_top_speeds(motor, count, i, spec, demand, 0.0, flat)
@@ -381,8 +388,10 @@ def performances(
             float(sustained[k]),
             req.burst_top_speed,
             rollout,
-            motor.max_speed * spec.vehicle.wheel_radius / float(i[k]),
+            float(fastest[k]),
             motor.estimated,
+            None if acc is None else acc.to,
+            motor.torque_curve is not None,
         )
         for k in range(len(i))
     ]
@@ -443,47 +452,54 @@ def shortfalls(perf: Performance) -> list[Finding]:
     out = []
     # the top speed is a sustained requirement: judged on the continuous envelope when known
     top = perf.top_speed if perf.sustained_top_speed is None else perf.sustained_top_speed
+    peak = ("torque_curve",) if perf.curve else ("peak_torque", "peak_power", "base_speed")
+    # the continuous envelope: the rated torque to the base speed, the rated power above it,
+    # never above the peak one
+    sustained = ("rated_torque", "rated_power", *dict.fromkeys(("base_speed", *peak)))
     if top < perf.top_speed_needed * 0.999:
-        facts = _rests(perf, top, _CONTINUOUS)
+        facts = _rests(perf, top, sustained)
         out.append(Finding("motor.top-speed", top, perf.top_speed_needed, facts))
     burst = perf.burst_top_speed_needed
     if burst is not None and perf.top_speed < burst * 0.999:
-        facts = _rests(perf, perf.top_speed, _PEAK)
+        facts = _rests(perf, perf.top_speed, peak)
         out.append(Finding("motor.burst-top-speed", perf.top_speed, burst, facts))
     if perf.grade_speed is not None and perf.grade_speed_needed is not None:
         if perf.grade_speed < perf.grade_speed_needed * 0.999:
-            facts = _rests(perf, perf.grade_speed, _CONTINUOUS)
+            facts = _rests(perf, perf.grade_speed, sustained)
             out.append(
                 Finding("motor.grade-speed", perf.grade_speed, perf.grade_speed_needed, facts)
             )
     if perf.accel_time is not None and perf.accel_time_needed is not None:
         if perf.accel_time > perf.accel_time_needed * 1.001:
-            facts = {"rollout": perf.accel_rollout or 0.0} | _rests(perf, None, _LAUNCH)
+            # a target at or past the motor's maximum speed through the ratio is never
+            # reached, whatever the envelope; below it the launch rests on the envelope and
+            # the rotors spun up with the vehicle
+            beyond = perf.accel_to is not None and not math.isfinite(perf.accel_time)
+            facts = {"rollout": perf.accel_rollout or 0.0} | _rests(
+                perf, perf.accel_to if beyond else None, (*peak, "rotor_inertia"), 1e-9
+            )
             time, needed = perf.accel_time, perf.accel_time_needed
             out.append(Finding("motor.acceleration-time", time, needed, facts))
     return out
 
 
-_PEAK = ("peak_torque", "peak_power", "base_speed", "torque_curve")
-"""The figures of a motor entry its peak envelope rests on."""
-_CONTINUOUS = ("rated_torque", "rated_power", *_PEAK)
-"""Those of its continuous envelope (never above the peak one)."""
-_LAUNCH = (*_PEAK, "rotor_inertia")
-"""Those a 0-to-v time rests on (the rotors spin up with the vehicle)."""
-
-
-def _rests(perf: Performance, speed: float | None, envelope: tuple[str, ...]) -> dict[str, Any]:
-    """What a shortfall rests on: ``at_max_speed`` where the speed reached is the motor's
-    maximum speed through the ratio (within the step of :func:`flat_top_speeds`' grid of
-    2001 speeds; else the envelope's figures), and which of the figures it rests on the entry
-    marks as estimates (``estimated``), so that a verdict that rests on an estimate says so."""
+def _rests(
+    perf: Performance, speed: float | None, envelope: tuple[str, ...], slack: float = 1e-3
+) -> dict[str, Any]:
+    """What a shortfall rests on: ``at_max_speed`` where the speed is the motor's maximum
+    speed through the ratio (within ``slack``: by default two steps of the grid of 2001
+    speeds :func:`flat_top_speeds` finds a top speed on; else the envelope's figures), with
+    that speed (``max_speed_at``), and which of the figures it rests on the entry marks as
+    estimates (``estimated``), so that a verdict that rests on an estimate says so."""
     capped = (
         speed is not None
         and perf.max_speed_at is not None
-        and speed >= perf.max_speed_at * (1.0 - 1e-3)
+        and speed >= perf.max_speed_at * (1.0 - slack)
     )
     fields = ("max_speed",) if capped else envelope
     facts: dict[str, Any] = {"estimated": tuple(f for f in fields if f in perf.estimated)}
     if speed is not None:
         facts["at_max_speed"] = capped
+        if capped:
+            facts["max_speed_at"] = perf.max_speed_at
     return facts

@@ -368,15 +368,20 @@ def size_pack(
             # pack below the controller's maximum (over-voltage is never allowed) and let its
             # under-voltage cut-off end the discharge
             series = max(1, hi)
-            source = controller.source if controller is not None else "estimated"
-            origin = {"spec": "set in the spec", "catalogue": "the motor entry's"}.get(
-                source, f"an estimate: the motor's nominal {motor.voltage:.4g} V +-20 %"
+            assert controller is not None  # the window is the controller's
+            # no count fits both ends: the cells swing wider than the window, or whole
+            # counts step over the narrow band that would fit
+            wider = cell.voltage_max / cell.voltage_min > window[1] / window[0]
+            why = (
+                f"the cells' {cell.voltage_min:.3g}-{cell.voltage_max:.3g} V swing is wider than"
+                if wider
+                else f"no whole count of {cell.voltage_min:.3g}-{cell.voltage_max:.3g} V "
+                "cells fits both ends of"
             )
             series_by = (
-                f"the most whose full voltage stays within {window[1]:.4g} V: the cells' "
-                f"{cell.voltage_min:.3g}-{cell.voltage_max:.3g} V swing is wider than the "
-                f"controller's {window[0]:.4g}-{window[1]:.4g} V window ({origin}), whose "
-                "minimum then ends the discharge"
+                f"the most whose full voltage stays within {window[1]:.4g} V: {why} the "
+                f"controller's {window[0]:.4g}-{window[1]:.4g} V window "
+                f"({WINDOW_SOURCES[controller.source]}), whose minimum then ends the discharge"
             )
     else:
         raise ValueError("a pack needs a motor, battery.voltage or battery.series")

@@ -60,6 +60,14 @@ def test_the_text_report_names_each_wheel_and_the_verdict() -> None:
     # the pack's warning (72 V, 20 cells in series: the controller's 57.6 V minimum is 2.88 V
     # per cell, above the 2.5 V cut-off) is printed as evcalc size prints it, not only in JSON
     assert "Warning: the controller's minimum 57.6 V (2.88 V per cell)" in result.output
+    # and the verdict counts the warnings printed above it, as evcalc size's does
+    shown = result.output.count("Warning: ")
+    assert shown >= 1
+    plural = "s" if shown > 1 else ""
+    assert (
+        f"Feasible: every wheel's motor drives the path, with {shown} warning{plural} above."
+        in (" ".join(result.output.split()))
+    )
 
 
 @pytest.mark.slow

@@ -110,8 +110,8 @@ def test_the_series_count_is_chosen_within_the_spec_s_window(tmp_path: Path) -> 
     assert pack["series"] == math.floor(400 / 4.2) == 95
     assert pack["series_set_by"] == (
         "the most whose full voltage stays within 400 V: the cells' 2.5-4.2 V swing is wider "
-        "than the controller's 300-400 V window (set in the spec), whose minimum then ends the "
-        "discharge"
+        "than the controller's 300-400 V window (powertrain.controller_voltage_range), whose "
+        "minimum then ends the discharge"
     )
     assert pack["voltage_max_v"] <= 400.0 + 1e-9
     assert pack["controller_window_v"] == [300.0, 400.0]
@@ -168,3 +168,29 @@ def test_a_swept_design_with_the_spec_s_window_gives_size_s_rows(tmp_path: Path)
     for i, parallel in enumerate(("30", "40")):
         spec = write_spec(tmp_path, f"p{parallel}", changes | HELD | {"battery.parallel": parallel})
         check_row(rows[i], size_figures(spec))
+
+
+def test_the_series_count_s_reason_tells_a_narrow_fit_from_a_wide_swing(tmp_path: Path) -> None:
+    # a review: an LFP cell (2.5-3.65 V, a ratio of 1.46) in a 28.8-43.2 V window (1.5) swings
+    # narrower than the window, yet no whole count fits both ends: 28.8 / 2.5 = 11.52 needs
+    # 12 cells, 43.2 / 3.65 = 11.84 allows 11. The reason says so, not "wider"
+    lfp = CATALOGUE.cell("eve-lf105")
+    assert (lfp.voltage_min, lfp.voltage_max) == pytest.approx((2.5, 3.65))
+    data = size_json(
+        tmp_path,
+        "lfp",
+        FIXED
+        | {
+            "battery.cell": '"eve-lf105"',
+            "battery.series": '"auto"',
+            WINDOW: '["28.8 V", "43.2 V"]',
+        },
+    )
+    pack = data["pack"]
+    assert isinstance(pack, dict)
+    assert pack["series"] == math.floor(43.2 / 3.65) == 11
+    assert pack["series_set_by"] == (
+        "the most whose full voltage stays within 43.2 V: no whole count of 2.5-3.65 V cells "
+        "fits both ends of the controller's 28.8-43.2 V window "
+        "(powertrain.controller_voltage_range), whose minimum then ends the discharge"
+    )

@@ -3,6 +3,7 @@ read on the peak envelope, 80.5 km/h printed against 43.1 km/h sustained for the
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -159,3 +160,32 @@ def test_a_shortfall_says_when_it_rests_on_an_estimated_figure() -> None:
     # published figures only: the sentence as before
     (found,) = shortfalls(powered._replace(estimated=()))
     assert found.message.endswith("(needs 122.4 km/h)")
+
+
+def test_a_shortfall_names_the_envelope_the_entry_really_has() -> None:
+    # a review: an entry with a published torque curve was said to rest on its estimated
+    # base speed, which its peak envelope does not use; and a 0-to-v target past the motor's
+    # maximum speed through the ratio was put down to the envelope
+    from evcalc.sizing.motor_fit import Performance
+
+    cap = 33.0  # m/s at the motor's maximum speed through the ratio
+    base = Performance(cap, 30.0, None, None, 20.0, 10.0, cap, max_speed_at=cap)
+    slow = base._replace(estimated=("base_speed", "rotor_inertia", "torque_curve"), curve=True)
+    (found,) = shortfalls(slow)
+    assert found.code == "motor.acceleration-time"
+    assert found.facts["estimated"] == ("torque_curve", "rotor_inertia")
+    (found,) = shortfalls(slow._replace(curve=False))
+    assert found.facts["estimated"] == ("base_speed", "rotor_inertia")
+    # a target of 35 m/s past the 33 m/s the ratio allows: never reached, and why
+    never = base._replace(accel_time=math.inf, accel_to=35.0, estimated=("max_speed",))
+    (found,) = shortfalls(never)
+    assert found.facts["at_max_speed"] is True
+    assert found.facts["max_speed_at"] == pytest.approx(cap)
+    assert found.message.startswith("the chosen motor never reaches the target speed")
+    assert found.message.endswith(
+        f": its maximum speed through the ratio holds it to {cap * 3.6:.4g} km/h "
+        "(resting on the entry's estimated max_speed)"
+    )
+    # never reached below the cap (the road load outgrows the force): no maximum speed named
+    (found,) = shortfalls(never._replace(accel_to=30.0))
+    assert "maximum speed" not in found.message and not found.facts["at_max_speed"]
