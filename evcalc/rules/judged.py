@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, NamedTuple
 
-from evcalc.findings import Finding, violations
+from evcalc.findings import Finding, messages, violations
 from evcalc.rule_set import Sense
 
 if TYPE_CHECKING:
@@ -96,6 +96,8 @@ def at_time(t: float) -> str:
 
 
 def runs_failure(owned: tuple[Finding, ...]) -> str | None:
-    """The message of a rule that owns a cycle's runs of violating steps: the first run's
-    sentence and how many there are (None when it owns none)."""
-    return None if not owned else f"{owned[0].message} ({len(owned)} stretch(es) in all)"
+    """The message of a rule that owns a cycle's runs of violating steps, as the design's
+    reasons say them (:func:`evcalc.findings.messages`): the worst run's sentence, whose
+    figure is the rule's own, with how many there are and their span (None when it owns
+    none). A trial read the first run's figures beside the rule's worst ones."""
+    return None if not owned else "; ".join(messages(owned)) or None

@@ -569,7 +569,12 @@ def test_regeneration_the_pack_refuses_at_its_own_voltage_fails_the_regen_rule(
     assert runs and set(map(id, r.owns)) == set(map(id, runs))
     worst = max(f.value for f in runs if f.value is not None)
     assert r.value == pytest.approx(worst * 22, rel=1e-12)  # the cells' figure, x 22 strings
-    assert r.message.startswith("regeneration asks") and "stretch(es) in all" in r.message
+    # the rule's sentence is the worst run's, whose figure the rule reports (a trial read the
+    # first run's figures beside the rule's worst ones), with how many runs there are
+    worst_run = max(runs, key=lambda f: f.value or 0.0)
+    assert r.message.startswith("regeneration asks") and worst_run.message in r.message
+    if len(runs) > 1:
+        assert f"(the worst of {len(runs)} stretches, from " in r.message
     assert r.line == line_of(path, "battery.parallel")
     # the design's verdicts all belong to rules
     assert result(design, "design.verdicts").passed or all(
