@@ -33,8 +33,15 @@ def _pack(sentence: Callable[[Finding], str]) -> Callable[[Finding], str]:
 def _max_voltage(f: Finding) -> str:
     return (
         f"{f.facts['series']} in series reach {figure(f.value):.4g} V when full, above the "
-        f"controller's {figure(f.limit):.4g} V"
+        f"controller's {figure(f.limit):.4g} V" + window_words(f)
     )
+
+
+def window_words(f: Finding) -> str:
+    """Where a finding rests on the controller's window and that window is an estimate,
+    what it is ("" otherwise)."""
+    window = f.facts.get("window")
+    return "" if not window else f" (the controller's window is {window})"
 
 
 @writes(
@@ -49,7 +56,7 @@ def _max_voltage(f: Finding) -> str:
 def _min_voltage(f: Finding) -> str:
     return (
         f"{f.facts['series']} in series give {figure(f.value):.4g} V nominal, below the "
-        f"controller's minimum {figure(f.limit):.4g} V"
+        f"controller's minimum {figure(f.limit):.4g} V" + window_words(f)
     )
 
 
@@ -67,7 +74,7 @@ def _controller_minimum(f: Finding) -> str:
     return (
         f"the controller's minimum {minimum:.4g} V ({minimum / series:.3g} V per cell) lies "
         f"above the cells' {f.facts['cell_cutoff']:.3g} V cut-off ({figure(f.value):.4g} V): the "
-        "energy below it is not usable and is not counted"
+        "energy below it is not usable and is not counted" + window_words(f)
     )
 
 
@@ -172,7 +179,7 @@ def _sag(f: Finding) -> str:
         shown, limit = apart(sag, figure(f.limit))
         return (
             f"at peak power ({peak:.4g} kW) and {judged_at(f)} the terminal "
-            f"voltage sags to {shown} V, below the {limit} V limit"
+            f"voltage sags to {shown} V, below the {limit} V limit" + window_words(f)
         )
     return (
         f"{f.facts['series']}s{f.facts['parallel']}p cannot deliver the peak {peak:.4g} kW at "

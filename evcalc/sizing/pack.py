@@ -63,9 +63,19 @@ def parallel_words(limited_by: str) -> str:
 WINDOW_SOURCES: dict[str, str] = {
     "spec": "powertrain.controller_voltage_range",
     "catalogue": "the motor's catalogue range",
+    "catalogue estimate": "the motor's catalogue range, an estimate of its entry",
     "estimated": "estimated: the motor's nominal +-20 %",
 }
 """Where the controller's voltage window comes from, as the report says it."""
+
+ESTIMATED_WINDOWS = ("catalogue estimate", "estimated")
+"""The window's sources that are estimates: a verdict resting on such a window says so."""
+
+
+def window_estimate(source: str | None) -> dict[str, str]:
+    """The fact ``window`` (:data:`WINDOW_SOURCES`' words) for a finding that rests on the
+    controller's window, where that window is an estimate; none otherwise."""
+    return {"window": WINDOW_SOURCES[source]} if source in ESTIMATED_WINDOWS else {}
 
 
 class VoltageWindow(NamedTuple):
@@ -92,7 +102,10 @@ def controller_window(spec: Spec, motor: MotorEntry | None) -> VoltageWindow | N
     if motor is None:
         return None
     low, high = motor.voltage_range
-    return VoltageWindow(low, high, "catalogue" if motor.voltage_range_given else "estimated")
+    if not motor.voltage_range_given:
+        return VoltageWindow(low, high, "estimated")
+    estimated = "voltage_range" in motor.estimated
+    return VoltageWindow(low, high, "catalogue estimate" if estimated else "catalogue")
 
 
 class EnergyNeed(NamedTuple):
@@ -273,14 +286,19 @@ def series_range(cell: CellEntry, window: tuple[float, float]) -> tuple[int, int
 
 
 def window_findings(
-    cell: CellEntry, series: int, window: tuple[float, float], key: str | None = None
+    cell: CellEntry,
+    series: int,
+    window: tuple[float, float],
+    key: str | None = None,
+    source: str | None = None,
 ) -> list[Finding]:
     """How ``series`` cells in series fit the controller's voltage window: full above its
     maximum or nominal below its minimum (violations), or empty below its minimum (a warning:
-    the energy there is not counted; ``key``: the spec key of the window, when it sets it)."""
+    the energy there is not counted; ``key``: the spec key of the window, when it sets it;
+    ``source``: where it comes from, said where it is an estimate)."""
     full, empty = series * cell.voltage_max, series * cell.voltage_min
     nominal = series * cell.voltage_nominal
-    facts: dict[str, float] = {"series": series}
+    facts: dict[str, object] = {"series": series, **window_estimate(source)}
     if full > window[1] * (1 + 1e-9):
         return [Finding("pack.max-voltage", full, window[1], facts)]
     if nominal < window[0]:
@@ -311,6 +329,13 @@ def count_findings(needs: Pack, parallel: int) -> list[Finding]:
     return [Finding(code, parallel, n, facts) for code, n, facts in counts if n > parallel]
 
 
+def _limit_estimate(needs: Pack) -> dict[str, str]:
+    """:func:`window_estimate` where a pack's voltage limit is its controller's minimum."""
+    w = needs.window
+    at_window = w is not None and math.isclose(needs.voltage_limit, w[0], rel_tol=1e-12)
+    return window_estimate(needs.window_source) if at_window else {}
+
+
 def sag_findings(
     peak: float,
     sag: float,
@@ -318,13 +343,16 @@ def sag_findings(
     series: int,
     parallel: int,
     soc: Mapping[str, float] | None = None,
+    window: Mapping[str, str] | None = None,
 ) -> list[Finding]:
     """The terminal voltage under the peak power at the end of the usable range (or at the
     state of charge of ``soc``, :func:`_soc_fact`) against its limit (``sag`` not finite: no
-    current delivers the peak). [W, V]"""
+    current delivers the peak; ``window``: :func:`window_estimate` where the limit is an
+    estimated window's minimum). [W, V]"""
     if sag >= limit * (1 - 1e-9):
         return []
-    facts = {"peak_power": peak, "series": series, "parallel": parallel, **(soc or {})}
+    facts: dict[str, object] = {"peak_power": peak, "series": series, "parallel": parallel}
+    facts |= {**(soc or {}), **(window or {})}
     return [Finding("pack.terminal-voltage", sag, limit, facts)]
 
 
@@ -387,7 +415,7 @@ def size_pack(
         raise ValueError("a pack needs a motor, battery.voltage or battery.series")
     if controller is not None:
         key = "powertrain.controller_voltage_range" if controller.source == "spec" else None
-        findings += window_findings(cell, series, controller.bounds, key)
+        findings += window_findings(cell, series, controller.bounds, key, controller.source)
 
     v_nom = series * cell.voltage_nominal
     limit_v = voltage_limit(cell, series, window)
@@ -574,6 +602,7 @@ def at_parallel(
                 series,
                 n,
                 _soc_fact(spec, needs.soc_power),
+                _limit_estimate(needs),
             )
         if b.pack_in_curb_mass:
             found += curb_mass_findings(float(masses[k]), spec.vehicle.curb_mass)

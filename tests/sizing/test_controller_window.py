@@ -194,3 +194,27 @@ def test_the_series_count_s_reason_tells_a_narrow_fit_from_a_wide_swing(tmp_path
         "fits both ends of the controller's 28.8-43.2 V window "
         "(powertrain.controller_voltage_range), whose minimum then ends the discharge"
     )
+
+
+def test_a_verdict_on_an_estimated_window_says_it_is_one(tmp_path: Path) -> None:
+    # a trial: the Zero FX's pack failed on the motor entry's 84-116 V window, which the
+    # entry marks estimated, and the report called it "the motor's catalogue range"
+    from evcalc.sizing.pack import window_findings
+
+    city = load_spec(write_spec(tmp_path, "city", {}))
+    zero = CATALOGUE.motor("zero-z-force-75-5")
+    assert "voltage_range" in zero.estimated
+    window = controller_window(city, zero)
+    assert window == pytest.approx((84.0, 116.0, "catalogue estimate"))
+    # 28 cells of 4.2 V full reach 117.6 V, past the 116 V maximum
+    (found,) = window_findings(M50LT, 28, window.bounds, None, window.source)
+    assert found.code == "pack.max-voltage" and found.value == pytest.approx(117.6)
+    assert found.message.endswith(
+        "(the controller's window is the motor's catalogue range, an estimate of its entry)"
+    )
+    # a published range, or the spec's own, is not an estimate and says nothing of it
+    hvh = CATALOGUE.motor("borgwarner-hvh250-090")
+    published = controller_window(city, hvh)
+    assert published is not None and published.source == "catalogue"
+    (found,) = window_findings(M50LT, 200, published.bounds, None, published.source)
+    assert "window" not in found.facts and "estimate" not in found.message
