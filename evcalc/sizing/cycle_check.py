@@ -387,7 +387,9 @@ def check_design(
         tr = result.traces
         assert tr is not None
         asked = np.logical_or.reduce([tr.violations[kind][0] for kind in FOLLOWING])
-        speed = forward_speed(cycle.time, cycle.speed, cycle.grade, designs, motors, asked)
+        speed = forward_speed(
+            cycle.time, cycle.speed, cycle.grade, designs, motors, asked[None, :]
+        )[0]
         driven = Driven(cycle.time, speed, np.maximum(cycle.speed - speed, 0.0))
         at_speed = steps(cycle.time, speed, cycle.grade)
         asked = result

@@ -223,3 +223,223 @@ def test_the_trace_file_and_the_plot_show_what_the_violations_name() -> None:
     starts = [line.get_xdata() for line in figure.axes[0].lines if line.get_marker() == "v"]
     runs = [v.start for v in check.violations if v.kind != "rms_torque"]
     assert len(starts) == 1 and list(starts[0]) == pytest.approx(runs)
+
+
+# --- the forward simulation over arrays of designs, held to the scalar reference ---------
+
+AGREE = 1e-9  # m/s at every point; the exact solve lands within some 1e-11 of it
+CONVERGED = 5000
+"""Regula falsi's steps for the reference: evcalc's former cap of 100 stops short of its own
+1e-12 bracket at the maximum speed's discontinuity (by up to 4e-10 m/s a step, 3.5e-9 m/s
+over US06 for the delivery trike geared 1.6 x high), where the exact solve takes the limit."""
+
+
+def _asked(time, speed, grade, designs, motors):  # type: ignore[no-untyped-def]
+    """Where the trace check finds each design beyond its motors or tyres, (designs, steps)."""
+    from evcalc.physics.cycle import steps
+    from evcalc.sizing.cycle_batch import check_batch
+    from evcalc.sizing.cycle_check import FOLLOWING
+
+    found = check_batch(steps(time, speed, grade), designs, motors, traces=True)
+    assert found.traces is not None
+    return np.logical_or.reduce([found.traces.violations[kind] for kind in FOLLOWING])
+
+
+def _held_to_the_reference(time, speed, grade, designs, motors, asked):  # type: ignore[no-untyped-def]
+    """Every design driven together, and each alone, against the scalar reference; the
+    largest difference and how many designs fall behind."""
+    from evcalc.sizing.batch_run import rows_of
+    from evcalc.sizing.forward import forward_speed
+    from tests.sizing import scalar_forward
+
+    together = forward_speed(time, speed, grade, designs, motors, asked)
+    assert together.shape == (len(designs.mass), len(time))
+    worst, behind = 0.0, 0
+    for r in range(len(designs.mass)):
+        (one,) = rows_of((designs,), np.array([r]))
+        reference = scalar_forward.forward_speed(time, speed, grade, one, motors, asked[r])
+        alone = forward_speed(time, speed, grade, one, motors, asked[r : r + 1])
+        worst = max(worst, float(np.max(np.abs(together[r] - reference))))
+        worst = max(worst, float(np.max(np.abs(alone[0] - reference))))
+        behind += int(np.any(reference < speed - 1e-6))
+    return worst, behind
+
+
+def _example_and_validation_specs() -> list[Path]:
+    from bench import validation
+
+    return sorted(SPECS.glob("*.toml")) + [v.spec for v in validation.vehicles()]
+
+
+@pytest.mark.parametrize("path", _example_and_validation_specs(), ids=lambda p: p.stem)
+def test_the_speed_driven_equals_the_scalar_reference(
+    path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Each example spec and validation vehicle as sized, geared as built, 1.6 x higher (past
+    its motor's maximum speed) and 0.4 x lower (short of torque), over US06 and WLTC 3b."""
+    from evcalc.catalogue.arrays import motor_arrays
+    from evcalc.sizing.cycle_check import design_batch, tyre_grip
+    from tests.sizing import scalar_forward
+
+    monkeypatch.setattr(scalar_forward, "STEPS", CONVERGED)
+    spec = load_spec(path)
+    design = run(spec, str(path), SIZE_STEPS)
+    train = design.powertrain
+    if train is None or design.traction is None:
+        pytest.skip("no motor to drive (a robot's spec)")
+    motors = motor_arrays([train.motor])
+    falling = 0
+    for name in ("us06", "wltc3b"):
+        cycle = builtin_cycle(name)
+        grip = tyre_grip(cycle.grade[1:], design.traction)
+        ratios = [train.ratio, 1.6 * train.ratio, 0.4 * train.ratio]
+        grips = np.repeat(grip, 3, axis=0) if grip.ndim == 2 else np.repeat(grip, 3)
+        designs = design_batch(spec, design.demand.mass, [0, 0, 0], ratios, train.count, grips)
+        asked = _asked(cycle.time, cycle.speed, cycle.grade, designs, motors)
+        worst, behind = _held_to_the_reference(
+            cycle.time, cycle.speed, cycle.grade, designs, motors, asked
+        )
+        assert worst < AGREE, (name, worst)
+        falling += behind
+    assert falling >= 2  # the variants really fall behind
+
+
+def _synthetic(draw, rising: bool):  # type: ignore[no-untyped-def]
+    """A random cycle (its steps 0.5-2 s, grades -10 % to +15 %) and random designs: a
+    catalogue motor or a made-up envelope that may rise, masses, road loads, wind, ratios and
+    grips (some none)."""
+    from hypothesis import strategies as st
+
+    from evcalc.catalogue.arrays import motor_arrays
+    from evcalc.sizing.batch_inputs import DesignBatch
+
+    points = draw(st.integers(20, 60))
+    dt = np.array(
+        draw(st.lists(st.sampled_from([0.5, 1.0, 2.0]), min_size=points - 1, max_size=points - 1))
+    )
+    time = np.concatenate([[0.0], np.cumsum(dt)])
+    jumps = np.array(draw(st.lists(st.floats(-4.0, 6.0), min_size=points - 1, max_size=points - 1)))
+    speed = np.maximum(np.concatenate([[0.0], np.cumsum(jumps)]), 0.0)
+    grade = np.repeat(
+        np.array(draw(st.lists(st.floats(-0.1, 0.15), min_size=1, max_size=3))), points
+    )[:points]
+    n = draw(st.integers(1, 6))
+    ids = list(CATALOGUE.motors)
+    entries = [CATALOGUE.motor(draw(st.sampled_from(ids))) for _ in range(n)]
+    motors = motor_arrays(entries)
+    if not rising:  # a catalogue envelope (none of them rises with the speed), scaled
+        motors = motors._replace(peak_curve=motors.peak_curve * draw(st.floats(0.2, 3.0)))
+    else:  # an envelope that may climb steeply with the speed
+        rises = np.array(draw(st.lists(st.floats(0.05, 3.0), min_size=8, max_size=8)))
+        shape = np.interp(
+            np.linspace(0.0, 1.0, motors.peak_curve.shape[1]), np.linspace(0, 1, 8), rises
+        )
+        motors = motors._replace(peak_curve=motors.peak_curve * shape[None, :])
+
+    def each(low: float, high: float) -> np.ndarray:
+        return np.array(draw(st.lists(st.floats(low, high), min_size=n, max_size=n)))
+
+    mass = each(60.0, 3000.0)
+    radius = each(0.1, 0.4)
+    top = each(8.0, 45.0)  # the speed each is geared for [m/s]
+    ratio = motors.max_speed * radius / top
+    grips = np.where(
+        np.array(draw(st.lists(st.booleans(), min_size=n, max_size=n))),
+        np.inf,
+        each(0.2, 1.0) * mass * 9.81,
+    )
+    designs = DesignBatch(
+        mass=mass,
+        effective_mass=mass * each(1.0, 1.1),
+        rolling_resistance=each(0.005, 0.03),
+        rolling_reference_speed=np.where(each(0, 1) > 0.5, np.inf, each(20.0, 60.0)),
+        drag_area=each(0.05, 1.0),
+        linear_resistance=each(0.0, 5.0),
+        wind_speed=each(0.0, 5.0),  # a tail wind is not a quadratic below its speed
+        gravity=np.full(n, 9.81),
+        wheel_radius=radius,
+        gear_ratio=ratio,
+        drivetrain_efficiency=each(0.8, 0.98),
+        motor_count=np.array(draw(st.lists(st.sampled_from([1.0, 2.0]), min_size=n, max_size=n))),
+        motor=np.arange(n, dtype=np.intp),
+        regen=np.full(n, 0.5),
+        auxiliary_power=np.zeros(n),
+        motor_efficiency=np.full(n, np.nan),
+        traction=grips,
+        driveline_mass=mass * each(0.0, 0.03),
+    )
+    # designs that can start from rest on the cycle's grades: one that cannot is stopped by
+    # the reference a bracket's width above zero (5e-324 m/s), where it cannot stand on a
+    # trace that stands still, and the exact solve stops it at zero
+    from hypothesis import assume
+
+    from evcalc.sizing.forward import _envelope, _quadratic
+
+    at_rest = np.minimum(_envelope(designs, motors).y[:, 0], grips)
+    for theta in np.unique(np.arctan(grade)).tolist():
+        c0, _, _ = _quadratic(designs, designs.effective_mass, theta)
+        assume(bool(np.all(at_rest > 1.5 * np.abs(c0))))
+    # the steps the trace check finds beyond a limit, and more at random (a step asked that
+    # the design can follow is a step on the trace)
+    more = np.array(
+        draw(st.lists(st.booleans(), min_size=n * (points - 1), max_size=n * (points - 1)))
+    ).reshape(n, points - 1)
+    asked = _asked(time, speed, grade, designs, motors) | more
+    return time, speed, grade, designs, motors, asked
+
+
+def test_random_designs_and_cycles_drive_as_the_scalar_reference_does(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    from tests.sizing import scalar_forward
+
+    monkeypatch.setattr(scalar_forward, "STEPS", CONVERGED)
+
+    @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @given(st.data())
+    def check(data):  # type: ignore[no-untyped-def]
+        time, speed, grade, designs, motors, asked = _synthetic(data.draw, rising=False)
+        worst, _ = _held_to_the_reference(time, speed, grade, designs, motors, asked)
+        assert worst < AGREE
+
+    check()
+
+
+def test_a_step_of_a_surplus_that_may_rise_is_the_scalar_reference_s(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Envelopes that climb faster than the inertia term (the surplus may rise with the speed:
+    bracketed, not solved exactly), one step from a random speed: over a whole cycle such a
+    surplus can have several roots, and which one a step takes then hangs on the last bits of
+    the speed it starts from."""
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    from tests.sizing import scalar_forward
+
+    monkeypatch.setattr(scalar_forward, "STEPS", CONVERGED)
+    from evcalc.sizing.forward import _envelope, _quadratic, inertia_mass
+
+    rising = []  # whether a design's surplus rises somewhere: bracketed, not solved exactly
+
+    @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+    @given(st.data())
+    def check(data):  # type: ignore[no-untyped-def]
+        _, _, grade, designs, motors, _ = _synthetic(data.draw, rising=True)
+        start, goal = data.draw(st.floats(0.0, 40.0)), data.draw(st.floats(0.0, 40.0))
+        dt = data.draw(st.sampled_from([0.5, 1.0, 2.0]))
+        asked = np.ones((len(designs.mass), 1), dtype=bool)
+        env, m_eff = _envelope(designs, motors), inertia_mass(designs, motors)
+        _, c1, c2 = _quadratic(designs, m_eff, float(np.arctan(grade[1])))
+        fall = 2.0 * m_eff / dt + c1 + 2.0 * c2 * env.x.T - env.slope.T
+        rising.append(bool(np.any(fall <= 0.0)))
+        worst, _ = _held_to_the_reference(
+            np.array([0.0, dt]), np.array([start, goal]), grade[:2], designs, motors, asked
+        )
+        assert worst < AGREE
+
+    check()
+    assert sum(rising) >= 10  # the bracketing really ran
