@@ -32,8 +32,10 @@ from numpy.typing import ArrayLike, NDArray
 from evcalc.physics._array import Array, f64
 
 __all__ = [
+    "Speeds",
     "Steps",
     "run_time",
+    "speed_steps",
     "steps",
     "time_rms",
     "uniform_bilinear",
@@ -88,16 +90,14 @@ def steps(time: ArrayLike, speed: ArrayLike, grade: ArrayLike | None = None) -> 
         :math:`a_i = (v_i - v_{i-1}) / \Delta t_i` and the grade :math:`g_i`, i = 1..n-1.
     """
     t = f64(time)
-    v = f64(speed)
     dt = np.diff(t)
     g = np.zeros_like(dt) if grade is None else f64(grade)[1:]
     theta = np.arctan(g)
-    mean = 0.5 * (v[1:] + v[:-1])
-    vdt = mean * dt
+    mean, acceleration, vdt = _kinematics(dt, f64(speed))
     return Steps(
         dt=dt,
         speed=mean,
-        acceleration=np.diff(v) / dt,
+        acceleration=acceleration,
         grade=g,
         end=t[1:],
         sin=np.sin(theta),
@@ -107,6 +107,44 @@ def steps(time: ArrayLike, speed: ArrayLike, grade: ArrayLike | None = None) -> 
         vdt=vdt,
         moving=mean > 0.0,
     )
+
+
+class Speeds(NamedTuple):
+    """The steps of several speed traces over the same times, one trace per design: each
+    field of shape (designs, steps) as :class:`Steps` has it for one trace."""
+
+    speed: Array
+    """Mean speed over each step. [m/s]"""
+    acceleration: Array
+    """[m/s^2]"""
+    vdt: Array
+    """Mean speed x duration. [m]"""
+    moving: NDArray[np.bool_]
+    """Where the mean speed is above 0. [-]"""
+    distance: Array
+    """Each trace's distance, shape (designs,). [m]"""
+
+
+def speed_steps(time: ArrayLike, speeds: ArrayLike) -> Speeds:
+    """The steps of each design's own speed trace over shared times, as :func:`steps` splits
+    one (the grades and durations are the shared :class:`Steps`').
+
+    Parameters
+    ----------
+    time : array_like
+        Times of the traces' points, strictly increasing. [s]
+    speeds : array_like
+        Shape (designs, points): each design's speed at each point. [m/s]
+    """
+    mean, acceleration, vdt = _kinematics(np.diff(f64(time)), f64(speeds))
+    return Speeds(mean, acceleration, vdt, mean > 0.0, f64(vdt.sum(axis=-1)))
+
+
+def _kinematics(dt: Array, v: Array) -> tuple[Array, Array, Array]:
+    """Mean speed, acceleration and mean speed x duration of each step, along the last
+    axis of the speeds ``v`` at the points. [m/s], [m/s^2], [m]"""
+    mean = 0.5 * (v[..., 1:] + v[..., :-1])
+    return mean, np.diff(v, axis=-1) / dt, mean * dt
 
 
 def uniform_slopes(table: ArrayLike) -> Array:

@@ -64,7 +64,7 @@ from evcalc.catalogue.arrays import CellArrays, MotorArrays
 from evcalc.physics import battery, cycle, drivetrain, losses, roadload
 from evcalc.physics import motor as motor_physics
 from evcalc.physics._array import Array, some
-from evcalc.physics.cycle import Steps
+from evcalc.physics.cycle import Speeds, Steps
 from evcalc.sizing.batch_inputs import DesignBatch, PackBatch, driveline_mass, inertia_mass
 from evcalc.sizing.batch_run import chunked
 from evcalc.sizing.cycle_bank import BankBatch, BankRun, run_bank
@@ -198,6 +198,9 @@ class BatchResult(NamedTuple):
     """The supercapacitor bank along the cycle, where the designs have one."""
     hybrid: Hybrid | None = None
     """A hybrid's battery with and without its bank."""
+    distances: Array | None = None
+    """Each design's distance, where each drives its own speed (:func:`check_batch`'s
+    ``speeds``; ``distance`` is then NaN: no one figure). [m]"""
 
     @property
     def feasible(self) -> NDArray[np.bool_]:
@@ -217,6 +220,7 @@ def check_batch(
     traces: bool = False,
     chunk: int | None = None,
     workers: int | None = None,
+    speeds: Speeds | None = None,
 ) -> BatchResult:
     """Drive every design over the steps; the energies, the violations and (optionally) traces.
 
@@ -243,11 +247,16 @@ def check_batch(
         Processes that check shares of the designs side by side (default: one per core for
         batches of more than about two million design-steps, else none; 1 for none). numpy's
         small-array work holds the interpreter lock, so threads would not help.
+    speeds
+        Each design's own speed over the steps' times and grades
+        (:func:`evcalc.physics.cycle.speed_steps`: the speed a design drives where it cannot
+        follow the trace), in place of the steps' speed; each design's distance is then the
+        result's ``distances``.
     """
     return chunked(
         _check_rows,
         (steps, motors, cells),
-        (designs, packs, banks),
+        (designs, packs, banks, speeds),
         designs=len(designs.mass),
         steps=len(steps.dt),
         keep=traces,
@@ -258,13 +267,23 @@ def check_batch(
 
 def _check_rows(
     shared: tuple[Steps, MotorArrays, CellArrays | None],
-    rows: tuple[DesignBatch, PackBatch | None, BankBatch | None],
+    rows: tuple[DesignBatch, PackBatch | None, BankBatch | None, Speeds | None],
     keep: bool,
 ) -> BatchResult:
     """One chunk of designs, as :func:`evcalc.sizing.batch_run.chunked` calls it."""
     st, motors, cells = shared
-    designs, packs, banks = rows
-    return _check_chunk(st, designs, motors, packs, cells, keep, banks)
+    designs, packs, banks, own = rows
+    if own is None:
+        return _check_chunk(st, designs, motors, packs, cells, keep, banks)
+    st = st._replace(
+        speed=own.speed,
+        acceleration=own.acceleration,
+        vdt=own.vdt,
+        moving=own.moving,
+        distance=float("nan"),
+    )
+    found = _check_chunk(st, designs, motors, packs, cells, keep, banks)
+    return found._replace(distances=own.distance)
 
 
 def _per(x: Array) -> Array | float:
@@ -276,6 +295,14 @@ def _per(x: Array) -> Array | float:
     if not some(x != first):
         return first
     return np.asarray(x, dtype=np.float64)[:, None]
+
+
+def _along(x: Array, vdt: Array) -> Array | float:
+    """A force times each step's mean speed x duration, summed over the steps: the work of
+    each design (of a shared trace, one figure), the steps shared or each design's own. [J]"""
+    if vdt.ndim == 1:
+        return np.asarray(x @ vdt)
+    return np.asarray(np.einsum("ij,ij->i", np.broadcast_to(x, vdt.shape), vdt))
 
 
 def _flat(x: Array | float, designs: int) -> Array:
@@ -537,10 +564,10 @@ def _check_chunk(
         distance=st.distance,
         tractive_positive=tractive_positive,
         tractive_negative=tractive_negative,
-        drag=_flat(load.aero @ vdt, n_d),
-        rolling=_flat(load.rolling @ vdt, n_d),
-        grade=_flat(load.grade @ vdt, n_d),
-        inertia=_flat(load.inertia @ vdt, n_d),
+        drag=_flat(_along(load.aero, vdt), n_d),
+        rolling=_flat(_along(load.rolling, vdt), n_d),
+        grade=_flat(_along(load.grade, vdt), n_d),
+        inertia=_flat(_along(load.inertia, vdt), n_d),
         friction_brake=-tractive_negative - regen_wheel,
         drivetrain_loss=(shaft_positive - tractive_positive + undelivered)
         + (regen_wheel + shaft_negative),

@@ -25,7 +25,7 @@ from evcalc.catalogue.arrays import CellArrays, MotorArrays, cell_arrays, motor_
 from evcalc.catalogue.models import MotorEntry
 from evcalc.findings import KIND_CODES, Finding, messages
 from evcalc.physics._array import Array
-from evcalc.physics.cycle import steps
+from evcalc.physics.cycle import Steps, steps
 from evcalc.sizing.cycle_batch import (
     BankBatch,
     BatchResult,
@@ -55,7 +55,9 @@ __all__ = [
     "pack_figures",
     "runs_of",
     "PACK_KINDS",
+    "Drives",
     "check_design",
+    "drive_designs",
     "cycle_demands",
     "dc_traces",
     "trace_violations",
@@ -377,30 +379,19 @@ def check_design(
     banks = None if bank is None else bank_batch([bank], spec)
     if bank is not None and storage is None:
         usable = bank.usable_energy
-    result = check_batch(st, designs, motors, packs, cells, banks=banks, traces=True)
     v_limit = math.nan if packs is None else float(packs.voltage_limit[0])
-    violations = violations_of(result, motor, soc_low, v_limit, soc_power=soc_power)
+    found = drive_designs(
+        cycle, st, designs, motors, packs, cells, banks, motor, [soc_low], [v_limit], [soc_power]
+    )
+    result, violations = found.asked, found.violations[0]
     driven = asked = None
-    if any(v.kind in FOLLOWING for v in violations):
-        from evcalc.sizing.forward import forward_speed
-
-        tr = result.traces
-        assert tr is not None
-        asked = np.logical_or.reduce([tr.violations[kind][0] for kind in FOLLOWING])
-        speed = forward_speed(
-            cycle.time, cycle.speed, cycle.grade, designs, motors, asked[None, :]
-        )[0]
+    if found.driven is not None:
+        speed = found.speed[0]
         driven = Driven(cycle.time, speed, np.maximum(cycle.speed - speed, 0.0))
-        at_speed = steps(cycle.time, speed, cycle.grade)
         asked = result
-        result = check_batch(at_speed, designs, motors, packs, cells, banks=banks, traces=True)
-        own = violations_of(result, motor, soc_low, v_limit, soc_power=soc_power)
-        violations = sorted(
-            [v for v in violations if v.kind in FOLLOWING]
-            + trace_violations(driven)
-            + [v for v in own if v.kind not in FOLLOWING],
-            key=lambda v: (v.start, v.kind),
-        )
+        distances = found.driven.distances
+        assert distances is not None
+        result = found.driven._replace(distance=float(distances[0]))
     battery_per_m = float(result.battery[0]) / result.distance if result.distance > 0 else 0.0
     distance = None
     if usable is not None and battery_per_m > 0:
@@ -420,6 +411,76 @@ def check_design(
         charger_efficiency=spec.powertrain.charger_efficiency,
         bank=bank,
     )
+
+
+class Drives(NamedTuple):
+    """Designs driven over a cycle and judged, as :func:`check_design` drives one."""
+
+    asked: BatchResult
+    """The check on the trace as the cycle asks it, traces kept."""
+    violations: list[list[Violation]]
+    """Each design's violations."""
+    driving: NDArray[np.intp]
+    """The designs that cannot follow the trace (rows of ``asked``), in order."""
+    speed: Array
+    """The speed each of them drives at the cycle's points, (len(driving), points). [m/s]"""
+    driven: BatchResult | None
+    """The check of each of them at the speed it drives (each its own ``distances``),
+    traces kept; None where every design follows the trace."""
+
+
+def drive_designs(
+    cycle: Cycle,
+    st: Steps,
+    designs: DesignBatch,
+    motors: MotorArrays,
+    packs: PackBatch | None,
+    cells: CellArrays | None,
+    banks: BankBatch | None,
+    motor: MotorEntry,
+    soc_low: Sequence[float | None],
+    v_limit: Sequence[float],
+    soc_power: Sequence[float | None],
+) -> Drives:
+    """Drive designs over the cycle's steps and judge them, each as :func:`check_design`
+    judges one: the check on the trace; for the designs that cannot follow it (beyond their
+    motors' envelope or maximum speed, or their tyres) the speed each really drives
+    (:func:`evcalc.sizing.forward.forward_speed`, all of them in one simulation) and the check
+    of them all at those speeds in one batch, each design its own speed; the violations of
+    the trace it could not follow from the first, where it falls behind (kind "trace") and
+    the rest from the second. ``motor``: the designs' motor; ``soc_low``, ``v_limit``,
+    ``soc_power``: each design's pack figures (:func:`violations_of`)."""
+    from evcalc.physics.cycle import speed_steps
+    from evcalc.sizing.batch_run import rows_of
+    from evcalc.sizing.forward import forward_speed
+
+    asked = check_batch(st, designs, motors, packs, cells, banks=banks, traces=True)
+    violations = [
+        violations_of(asked, motor, soc_low[k], v_limit[k], k, soc_power[k])
+        for k in range(len(designs.mass))
+    ]
+    tr = asked.traces
+    assert tr is not None
+    behind = np.logical_or.reduce([tr.violations[kind] for kind in FOLLOWING])
+    driving = np.flatnonzero(behind.any(axis=1))
+    if not driving.size:
+        return Drives(asked, violations, driving, np.empty((0, len(cycle.time))), None)
+    their, their_packs, their_banks = rows_of((designs, packs, banks), driving)
+    speed = forward_speed(cycle.time, cycle.speed, cycle.grade, their, motors, behind[driving])
+    own_speeds = speed_steps(cycle.time, speed)
+    driven = check_batch(
+        st, their, motors, their_packs, cells, banks=their_banks, traces=True, speeds=own_speeds
+    )
+    for j, k in enumerate(driving.tolist()):
+        shortfall = Driven(cycle.time, speed[j], np.maximum(cycle.speed - speed[j], 0.0))
+        own = violations_of(driven, motor, soc_low[k], v_limit[k], j, soc_power[k])
+        violations[k] = sorted(
+            [v for v in violations[k] if v.kind in FOLLOWING]
+            + trace_violations(shortfall)
+            + [v for v in own if v.kind not in FOLLOWING],
+            key=lambda v: (v.start, v.kind),
+        )
+    return Drives(asked, violations, driving, speed, driven)
 
 
 def step_runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -569,8 +630,9 @@ class Driven(NamedTuple):
 
 def trace_violations(driven: Driven, tolerance: float = 2.0 * KMH) -> list[Violation]:
     """Where the driven speed falls more than ``tolerance`` below the trace (UN GTR No. 15's
-    speed tolerance is 2 km/h) as violations of kind "trace"."""
-    bad = driven.shortfall > tolerance
+    speed tolerance is 2 km/h) as violations of kind "trace"; a shortfall within rounding of
+    it (1e-9, as the check judges every limit) is not beyond it."""
+    bad = driven.shortfall > tolerance * (1.0 + 1e-9)
     out = []
     for first, last in step_runs(bad):
         pick = first + int(np.argmax(driven.shortfall[first : last + 1]))

@@ -70,6 +70,8 @@ _BRACKETING = 5000
 """Regula falsi's steps at most: at the maximum speed's discontinuity (a small surplus below
 it, a large deficit above) the Illinois variant closes in slowly, and 100 stop short of the
 1e-12 bracket by up to 4e-10 m/s a step."""
+_BELOW_LIMIT = 1.0 - 16.0 * float(np.finfo(np.float64).eps)
+"""Where a step at the maximum speed lands, over the limit: 3.6e-15 below it. [-]"""
 _KEPT_TABLES = 1 << 21
 """Floats of per-step tables kept for reuse (a flat cycle needs one table per step length)."""
 
@@ -177,6 +179,10 @@ def _envelope(design: DesignBatch, motors: MotorArrays) -> _Envelope:
     slope = np.zeros_like(x)
     slope[:, : n - 1] = np.diff(force, axis=1) / np.diff(nodes, axis=1)
     after = np.concatenate([x[:, 1:], np.full((len(k), 1), np.inf)], axis=1)
+    # a step that lands at the maximum speed stays a few roundings below it, so that the
+    # check at the speed driven (its mean speed from the ends, through the ratio) finds it
+    # within the limit: at the discontinuity the last bits decide whether the motors give
+    after[:, n - 1 : n + 1] = (v_limit * _BELOW_LIMIT)[:, None]
     return _Envelope(x, y, slope, after, v_limit)
 
 

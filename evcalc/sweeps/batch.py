@@ -45,7 +45,6 @@ if TYPE_CHECKING:
     from evcalc.design import Design
     from evcalc.physics.cycle import Steps
     from evcalc.pipeline import FixedVehicle
-    from evcalc.sizing.cycle_check import CycleCheck
     from evcalc.sizing.pack import Pack
 
 
@@ -393,6 +392,7 @@ def _pack_columns(
     from evcalc.sizing.cycle_check import (
         FOLLOWING,
         design_batch,
+        drive_designs,
         range_findings,
         tyre_grip,
         violations_of,
@@ -480,7 +480,8 @@ def _pack_columns(
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         per_m = result.battery / distance if distance > 0 else np.zeros(m)
         reaches = per_m > 0
-        reach = np.where(reaches, windows[0] * p_rows / np.where(reaches, per_m, 1.0), np.nan)
+        usable = windows[0] * p_rows
+        reach = np.where(reaches, usable / np.where(reaches, per_m, 1.0), np.nan)
         out["energy_wh_per_km"] = _finite(per_m * 1000 / WATT_HOUR) if distance > 0 else [None] * m
         out["range_km"] = _finite(reach / 1000)
         out["range_margin"] = (
@@ -514,19 +515,44 @@ def _pack_columns(
             power = None if at_soc is None or packs.soc_power is None else float(packs.soc_power[k])
             runs = violations_of(traced, motor, float(packs.soc_low[k]), limit, j, power)
             more.setdefault(at[k], []).extend(v.finding for v in runs)
-    for k in bad[following[bad]].tolist():
+    behind = bad[following[bad]]
+    for first in range(0, behind.size, _TRACED):
         # the runs of steps, and the speed really driven, as the pipeline's cycle step finds
-        # them for this design alone: where it drives another speed than the trace, its
-        # energy and range are those of the speed driven
-        alone = _alone(group, designed[int(pair_rows[k])], int(s_rows[k]), int(p_rows[k]))
-        more.setdefault(at[k], []).extend(v.finding for v in alone.violations)
-        if alone.driven is not None:
-            reach[k] = math.nan if alone.range is None else alone.range
-            out["energy_wh_per_km"][k] = _finite(np.array([alone.wh_per_km]))[0]
-            out["range_km"][k] = None if alone.range is None else alone.range / 1000
+        # them for each design: where one drives another speed than the trace, its energy
+        # and range are those of the speed driven (the chunk's designs in one simulation)
+        picked = behind[first : first + _TRACED]
+        some, their = rows_of((designs, packs), picked)
+        assert their is not None and their.soc_power is not None
+        powers = [None if at_soc is None else p for p in their.soc_power.tolist()]
+        drives = drive_designs(
+            cycle,
+            group.steps,
+            some,
+            group.motors,
+            their,
+            group.cells,
+            None,
+            motor,
+            their.soc_low.tolist(),
+            their.voltage_limit.tolist(),
+            powers,
+        )
+        for j, k in enumerate(picked.tolist()):
+            more.setdefault(at[k], []).extend(v.finding for v in drives.violations[j])
+        driven = drives.driven
+        if driven is None:
+            continue
+        assert driven.distances is not None
+        for j, i in enumerate(drives.driving.tolist()):
+            k = int(picked[i])
+            battery, drove = float(driven.battery[j]), float(driven.distances[j])
+            per_metre = battery / drove if drove > 0 else math.nan
+            reach[k] = usable[k] / per_metre if per_metre > 0 else math.nan
+            out["energy_wh_per_km"][k] = _finite(np.array([per_metre * 1000 / WATT_HOUR]))[0]
+            out["range_km"][k] = _finite(np.array([reach[k] / 1000]))[0]
             if needed:
-                out["range_margin"][k] = None if alone.range is None else alone.range / needed
-            rms, rated = float(alone.result.rms_torque[0]), float(alone.result.rated_torque[0])
+                out["range_margin"][k] = _finite(np.array([reach[k] / needed]))[0]
+            rms, rated = float(driven.rms_torque[j]), float(driven.rated_torque[j])
             out["rms_torque_margin"][k] = _finite(np.array([rated / rms]))[0] if rms else None
     for k, distance_k in enumerate(reach.tolist()):
         short = range_findings(None if np.isnan(distance_k) else distance_k, needed, cycle.name)
@@ -538,29 +564,3 @@ def _pack_columns(
 _TRACED = 128
 """Designs per traced re-check, in one chunk: their traces take designs x steps x about 30
 floats (55 MB for 128 designs on WLTC)."""
-
-
-def _alone(group: _Group, pair: Design, series: int, parallel: int) -> CycleCheck:
-    """The cycle step for one design of the batch, as ``size`` runs it."""
-    from evcalc.sizing.cycle_check import check_design
-    from evcalc.sizing.pack import controller_window
-    from evcalc.storage import CellPack
-
-    powertrain, cycle = pair.powertrain, pair.drive_cycle
-    assert powertrain is not None and cycle is not None
-    b = pair.spec.battery
-    window = controller_window(pair.spec, group.motor)
-    assert window is not None  # a motor always has one
-    storage = CellPack(
-        group.cell,
-        series,
-        parallel,
-        window.bounds,
-        b.usable_fraction,
-        b.pack_mass_factor,
-        b.initial_soc,
-    )
-    mass = pair.demand.mass
-
-    traction = pair.traction
-    return check_design(pair.spec, cycle, mass, powertrain, storage, traction)

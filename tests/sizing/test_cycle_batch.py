@@ -961,3 +961,36 @@ def test_the_cheap_tests_first_hide_no_violation(
         np.testing.assert_array_equal(quick.violation_steps[kind], full.violation_steps[kind])
         np.testing.assert_allclose(quick.worst[kind], full.worst[kind], rtol=1e-12)
     np.testing.assert_allclose(quick.battery, full.battery, rtol=1e-12)
+
+
+def test_each_design_at_its_own_speed_is_checked_as_alone_at_that_speed() -> None:
+    """check_batch's ``speeds``: each design its own speed trace over the shared times, in one
+    check, as each would be checked alone with its trace as the steps (energies, distance,
+    step-by-step values)."""
+    from evcalc.physics.cycle import speed_steps
+    from evcalc.sizing.batch_run import rows_of
+
+    time, speed = city_trace(200)
+    own = np.stack([speed, 0.8 * speed, np.minimum(speed, 9.0)])
+    d, p = designs(3), packs(3)
+    d = d._replace(gear_ratio=np.array([8.0, 9.0, 10.0]), mass=np.array([1500.0, 1959.0, 2400.0]))
+    motors, cells = motor_arrays([MOTOR]), cell_arrays([CELL])
+    shared = steps(time, speed)
+    together = check_batch(
+        shared, d, motors, p, cells, traces=True, chunk=2, speeds=speed_steps(time, own)
+    )
+    assert math.isnan(together.distance) and together.distances is not None
+    assert together.traces is not None
+    for k in range(3):
+        one, pack = rows_of((d, p), np.array([k]))
+        alone = check_batch(steps(time, own[k]), one, motors, pack, cells, traces=True)
+        assert together.distances[k] == pytest.approx(alone.distance, rel=1e-12)
+        # the trapezoid of the design's own speed
+        assert alone.distance == pytest.approx(float(np.trapezoid(own[k], time)), rel=1e-12)
+        for name in ("battery", "drag", "rolling", "inertia", "electrical", "rms_torque"):
+            assert getattr(together, name)[k] == pytest.approx(
+                float(getattr(alone, name)[0]), rel=1e-12, abs=1e-9
+            ), name
+        assert alone.traces is not None
+        assert together.traces.speed[k] == pytest.approx(alone.traces.speed[0], rel=1e-15)
+        assert together.traces.soc[k] == pytest.approx(alone.traces.soc[0], rel=1e-12)

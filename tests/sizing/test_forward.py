@@ -443,3 +443,117 @@ def test_a_step_of_a_surplus_that_may_rise_is_the_scalar_reference_s(
 
     check()
     assert sum(rising) >= 10  # the bracketing really ran
+
+
+# --- the check at the speeds driven, over arrays of designs -------------------------------
+
+
+def _city_car_at(ratio: float, payload: float = 0.0, parallel: int = 21):  # type: ignore[no-untyped-def]
+    """The city car with the i3 motor fixed at ``ratio`` and a 102 s pack on WLTC 3b (the
+    benchmark sweep's rows): past the motor's maximum speed on the cycle's fast phase."""
+    spec = load_spec(SPECS / "city-car.toml")
+    spec = spec.model_copy(
+        update={
+            "vehicle": spec.vehicle.model_copy(update={"payload": payload}),
+            "powertrain": spec.powertrain.model_copy(
+                update={"motor": "bmw-i3-2013", "gear_ratio": ratio}
+            ),
+            "battery": spec.battery.model_copy(
+                update={"cell": "lg-inr21700-m50lt", "series": 102, "parallel": parallel}
+            ),
+            "requirements": spec.requirements.model_copy(update={"cycle": "wltc3b"}),
+        }
+    )
+    return spec, run(spec, str(SPECS / "city-car.toml"), SIZE_STEPS)
+
+
+def test_a_design_held_at_its_maximum_speed_gets_its_torque_at_every_step() -> None:
+    """The speed driven sits at the motor's maximum speed for some 80 steps of WLTC 3b: the
+    check at that speed must find every step within the limit (the forward step lands a few
+    roundings below it). Where rounding put a step just past it, the motors gave nothing
+    there and the energy per km came out 18 % low (181.8 Wh/km where 221.8 is driven)."""
+    _, design = _city_car_at(10.9)
+    check = design.cycle
+    assert check is not None and check.driven is not None
+    result, motor = check.result, design.powertrain.motor  # type: ignore[union-attr]
+    tr = result.traces
+    assert tr is not None
+    at_limit = np.abs(tr.motor_speed[0] / motor.max_speed - 1.0 - 1e-3) < 1e-9
+    assert at_limit.sum() > 50
+    assert int(result.violation_steps["motor_speed"][0]) == 0
+    assert float(result.undelivered[0]) == 0.0
+    # what the motors give there is their envelope at that speed, not nothing
+    assert np.all(tr.motor_torque[0][at_limit & (tr.demanded_torque[0] > 0)] > 0.0)
+
+
+def test_designs_driven_together_are_each_as_check_design_drives_it_alone() -> None:
+    """drive_designs over several designs (some follow, some fall behind, each its own speed
+    in one check) gives each what check_design gives it alone."""
+    from evcalc.catalogue.arrays import cell_arrays, motor_arrays
+    from evcalc.physics.cycle import steps
+    from evcalc.sizing.cycle_check import (
+        design_batch,
+        drive_designs,
+        pack_batch,
+        tyre_grip,
+    )
+
+    cases = [_city_car_at(r, p, n) for r, p, n in ((10.9, 0, 21), (9.0, 100, 24), (12.0, 300, 30))]
+    spec = cases[0][0]
+    cycle = cases[0][1].cycle.cycle
+    st = steps(cycle.time, cycle.speed, cycle.grade)
+    trains = [d.powertrain for _, d in cases]
+    storages = [d.pack.storage for _, d in cases]
+    designs = design_batch(
+        spec,
+        [d.demand.mass for _, d in cases],
+        [0, 0, 0],
+        [t.ratio for t in trains],
+        1,
+        np.concatenate([tyre_grip(st.grade, d.traction) for _, d in cases]),
+    )
+    motor = trains[0].motor
+    packs = pack_batch(storages, [0, 0, 0])
+    drives = drive_designs(
+        cycle,
+        st,
+        designs,
+        motor_arrays([motor]),
+        packs,
+        cell_arrays([storages[0].cell]),
+        None,
+        motor,
+        packs.soc_low.tolist(),
+        packs.voltage_limit.tolist(),
+        [None, None, None],
+    )
+    assert drives.driving.tolist() == [0, 2]  # the 9:1 design follows the trace
+    assert drives.driven is not None and drives.driven.distances is not None
+    for k, (_, design) in enumerate(cases):
+        alone = design.cycle
+        assert alone is not None
+        assert [v.message for v in drives.violations[k]] == [v.message for v in alone.violations]
+        assert [v.worst for v in drives.violations[k]] == pytest.approx(
+            [v.worst for v in alone.violations], rel=1e-12
+        )
+        if k in drives.driving:
+            j = drives.driving.tolist().index(k)
+            assert alone.driven is not None
+            assert drives.speed[j] == pytest.approx(alone.driven.speed, abs=1e-12)
+            distance = float(drives.driven.distances[j])
+            assert distance == pytest.approx(alone.result.distance, rel=1e-12)
+            assert distance < 0.999 * cycle.distance
+            battery = float(drives.driven.battery[j])
+        else:
+            assert alone.driven is None
+            battery = float(drives.asked.battery[k])
+        assert battery == pytest.approx(float(alone.result.battery[0]), rel=1e-12)
+
+
+def test_a_shortfall_within_rounding_of_the_tolerance_is_not_behind() -> None:
+    from evcalc.sizing.cycle_check import Driven, trace_violations
+
+    time = np.arange(5.0)
+    for excess, runs in ((1e-12, 0), (1e-6, 1)):
+        shortfall = np.array([0.0, 2.0 * KMH * (1 + excess), 0.0, 0.0, 0.0])
+        assert len(trace_violations(Driven(time, 10.0 - shortfall, shortfall))) == runs
