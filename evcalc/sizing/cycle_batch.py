@@ -55,7 +55,7 @@ losses + motor losses + pack losses + auxiliary, step by step.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import NamedTuple, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -301,8 +301,8 @@ def _along(x: Array, vdt: Array) -> Array | float:
     """A force times each step's mean speed x duration, summed over the steps: the work of
     each design (of a shared trace, one figure), the steps shared or each design's own. [J]"""
     if vdt.ndim == 1:
-        return np.asarray(x @ vdt)
-    return np.asarray(np.einsum("ij,ij->i", np.broadcast_to(x, vdt.shape), vdt))
+        return x @ vdt
+    return cast(Array, np.einsum("ij,ij->i", np.broadcast_to(x, vdt.shape), vdt))
 
 
 def _flat(x: Array | float, designs: int) -> Array:

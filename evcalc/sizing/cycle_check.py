@@ -454,10 +454,12 @@ def drive_designs(
     from evcalc.sizing.batch_run import rows_of
     from evcalc.sizing.forward import forward_speed
 
-    asked = check_batch(st, designs, motors, packs, cells, banks=banks, traces=True)
+    # one chunk each: traces are not joined from chunks, a copy of them all (the caller
+    # bounds the designs: traces take some 30 floats per design and step)
+    n = len(designs.mass)
+    asked = check_batch(st, designs, motors, packs, cells, banks=banks, traces=True, chunk=n)
     violations = [
-        violations_of(asked, motor, soc_low[k], v_limit[k], k, soc_power[k])
-        for k in range(len(designs.mass))
+        violations_of(asked, motor, soc_low[k], v_limit[k], k, soc_power[k]) for k in range(n)
     ]
     tr = asked.traces
     assert tr is not None
@@ -469,7 +471,15 @@ def drive_designs(
     speed = forward_speed(cycle.time, cycle.speed, cycle.grade, their, motors, behind[driving])
     own_speeds = speed_steps(cycle.time, speed)
     driven = check_batch(
-        st, their, motors, their_packs, cells, banks=their_banks, traces=True, speeds=own_speeds
+        st,
+        their,
+        motors,
+        their_packs,
+        cells,
+        banks=their_banks,
+        traces=True,
+        chunk=n,
+        speeds=own_speeds,
     )
     for j, k in enumerate(driving.tolist()):
         shortfall = Driven(cycle.time, speed[j], np.maximum(cycle.speed - speed[j], 0.0))
