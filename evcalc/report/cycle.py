@@ -102,11 +102,18 @@ def render_cycle(check: CycleCheck, console: Printer, shown: int = 8) -> None:
     """The cycle section of the calculation sheet."""
     r, c = check.result, check.cycle
     if check.capped_at is not None:
+        # a trial: a 45 km/h moped's WMTC figure read as a type-approval one
+        wmtc = (
+            " WMTC's own rule (UN GTR No. 2) drives a slower vehicle on its class's reduced-speed "
+            "cycle instead, which evcalc does not have: this figure is not a type-approval one."
+            if c.name == "wmtc"
+            else ""
+        )
         console.print(
             f"[yellow]Capped[/]: {esc(c.name)} is driven at most at "
             f"{fmt(check.capped_at / KMH, 'km/h', 4)}, the required top speed, the time at the "
-            "cap extended to keep the distance (the capped-speed procedure of UN GTR No. 15); "
-            "not a violation."
+            "cap extended to keep the distance (WLTP's capped-speed procedure, UN GTR No. 15, "
+            f"which evcalc applies to every cycle); not a violation.{wmtc}"
         )
     t = Sheet(
         f"Drive cycle: {esc(c.name)} ({esc(c.description)}), {fmt(r.duration, 's', 5)}, "

@@ -48,7 +48,9 @@ def render_mass(design: Design, console: Printer) -> None:
     t.add_row("curb", fmt(m.curb, digits=5))
     t.add_row("payload", fmt(m.payload, digits=5))
     if design.pack_beyond:
-        t.add_row("pack (not in curb mass)", fmt(design.pack_beyond, digits=5))
+        # the pack beyond the one the curb mass holds (battery.curb_pack_mass), or all of it
+        # where the curb mass holds none: negative for a lighter pack than that one
+        t.add_row("pack beyond the curb mass's", fmt(design.pack_beyond, digits=5))
     if design.bank_beyond:
         t.add_row("bank beyond the curb mass's", fmt(design.bank_beyond, digits=5))
     if m.motor:

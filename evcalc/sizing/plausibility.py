@@ -36,6 +36,9 @@ MAX_POWER_PER_MASS = 2000.0
 """Above this, a demand past any road vehicle. [W/kg]"""
 MAX_TOP_SPEED = 600.0 * KMH
 """Above this, faster than any wheeled electric vehicle. [m/s]"""
+MIN_RANGE = 1000.0
+"""Below this, a range no battery vehicle is built for: most likely kilometres written as a
+plain number, which is metres. [m]"""
 MAX_ROLLING_RESISTANCE = 0.4
 """Above this, more than any tyre rolls with: 0.2-0.4 for a car tyre on loose sand, against
 0.01-0.015 for ordinary car tyres on concrete or new asphalt (The Engineering ToolBox,
@@ -82,6 +85,13 @@ def implausible(spec: Spec, demand: Demand) -> list[str]:
                 f"vehicle (the fastest electric cars: about 1 kW/kg); check "
                 f"{_point_keys(spec, point.name)}"
             )
+    reach = spec.requirements.range
+    # a supercapacitor's leg between charging stops may be shorter (a shuttle's few hundred m)
+    if reach is not None and 0 < reach < MIN_RANGE and spec.supercap is None:
+        notes.append(
+            f"a range of {_g(reach)} m is shorter than any vehicle is built for (a plain "
+            f'number is in metres: "{_g(reach)} km"?); check requirements.range'
+        )
     f0 = v.rolling_resistance
     if f0 is not None and f0 > MAX_ROLLING_RESISTANCE:
         notes.append(

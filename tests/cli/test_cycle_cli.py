@@ -263,3 +263,16 @@ def test_the_energy_table_s_rows_add_up_to_its_total() -> None:
     assert said is not None
     assert float(said.group(1).replace(",", "")) == pytest.approx(c["regen_wh"], rel=1e-3)
     assert c["regen_wh"] > 0.3 * total  # much of UDDS's braking comes back
+
+
+def test_a_capped_wmtc_says_it_is_not_the_type_approval_cycle() -> None:
+    # a trial: a 45 km/h moped's capped WMTC (class 3) figure read as a type-approval one
+    env = {"COLUMNS": "200", "NO_COLOR": "1"}
+    scooter = str(ROOT / "specs" / "e-scooter.toml")
+    text = runner.invoke(app, ["cycle", scooter, "--cycle", "wmtc"], env=env).stdout
+    text = " ".join(text.split()).replace("- ", "-")  # the sheet's wrapping undone
+    assert "Capped: wmtc is driven at most at 25 km/h" in text
+    assert "this figure is not a type-approval one" in text
+    # another cycle capped says nothing of WMTC's classes
+    udds = runner.invoke(app, ["cycle", scooter, "--cycle", "udds"], env=env).stdout
+    assert "Capped: udds" in udds and "type-approval" not in udds

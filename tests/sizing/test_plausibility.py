@@ -74,6 +74,8 @@ def test_a_one_gram_car_is_implausible(tmp_path: Path) -> None:
         ('frontal_area = "2.6 m^2"', 'frontal_area = "2600 m^2"', "lighter than any vehicle"),
         ('curb_mass = "1609 kg"', 'curb_mass = "1609 t"', "heavier than any vehicle"),
         ('top_speed = "120 km/h"', 'top_speed = "700 km/h"', "faster than any wheeled"),
+        # a user trial: range = 146 was 146 m, margin 907, and no word of it
+        ('range = "200 km"', "range = 146", "a range of 146 m is shorter than any vehicle"),
         # a user trial: 0.85 was taken, 13 kN of rolling force, and no word of it
         ("rolling_resistance = 0.018", "rolling_resistance = 0.85", "more than any tyre rolls"),
         # 500 m/s^2 at the 9.26 m/s base speed: 9.9 MW at the wheels, 5 kW/kg
