@@ -446,3 +446,16 @@ def test_a_number_in_quotes_without_a_unit_is_an_input_error(
     given = line.split(" = ")[1]
     assert f"{key}: given {given}; '{given.strip(chr(34))}' has no unit" in err
     assert f"or a string with units (e.g. {unit})" in err
+
+
+def test_a_two_wheeler_s_track_is_refused_not_ignored(tmp_path: Path) -> None:
+    # a trial: track on a two-wheeler was taken and nothing read it
+    scooter = (ROOT / "specs" / "e-scooter.toml").read_text()
+    assert 'layout = "two-wheeler"' in scooter and "\ntrack" not in scooter
+    path = spec_with(
+        tmp_path,
+        scooter.replace('layout = "two-wheeler"', 'layout = "two-wheeler"\ntrack = "0.5 m"'),
+    )
+    code, _, err = run("size", path)
+    assert code == 2
+    assert 'vehicle.track: given "0.5 m"; expected none: a two-wheeler' in err

@@ -75,6 +75,15 @@ def _cross_check(spec: Spec, file: str, data: dict[str, Any]) -> None:
             key="vehicle.wheels",
             given=v.wheels,
         )
+    if v.layout == "two-wheeler" and v.track is not None:
+        # a trial: a two-wheeler's track was taken and ignored without a word
+        raise InputError(
+            "expected none: a two-wheeler's wheels run in line, so nothing reads a track "
+            "(remove it)",
+            file=file,
+            key="vehicle.track",
+            given=_written(data, "vehicle", "track"),
+        )
     if v.layout != "two-wheeler" and v.track is None:
         raise InputError(
             f"missing; a {v.layout} needs its track (the two-wheel axle's, for a three-wheeler)",

@@ -35,6 +35,8 @@ def _spec(**sections: Any) -> Spec:
     }
     for name, values in sections.items():
         data.setdefault(name, {}).update(values)
+    if data["vehicle"]["layout"] == "two-wheeler":
+        del data["vehicle"]["track"]  # its wheels run in line: a track is refused
     return parse_spec(data)
 
 

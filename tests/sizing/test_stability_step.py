@@ -40,6 +40,8 @@ def _spec(vehicle: dict[str, Any] | None = None, **sections: Any) -> Any:
     }
     for name, values in sections.items():
         data.setdefault(name, {}).update(values)
+    if data["vehicle"]["layout"] == "two-wheeler":
+        del data["vehicle"]["track"]  # its wheels run in line: a track is refused
     return parse_spec(data)
 
 
