@@ -408,9 +408,17 @@ def plot_cycle(check: CycleCheck, motor: MotorEntry) -> Figure:
         ax.set_title("Battery power and current")
         ax.grid(alpha=0.3)
         if np.isfinite(tr.pack_current[0]).any():
+            # the current follows the power at a near-steady voltage, so the two lines lie on
+            # top of each other (a trial): the current dashed, both named in one legend
             twin = ax.twinx()
-            twin.plot(t, tr.pack_current[0], color="tab:orange", lw=0.6, alpha=0.7)
+            twin.plot(
+                t, tr.pack_current[0], color="tab:orange", lw=0.6, ls="--", label="pack current"
+            )
             twin.set_ylabel("pack current [A]", color="tab:orange")
+            lines = ax.get_lines() + twin.get_lines()
+            twin.legend(
+                lines, [str(line.get_label()) for line in lines], loc="upper right", fontsize=8
+            )
 
     ax = axes[1, 1]
     if alone:  # a bank alone: its voltage is its state of charge

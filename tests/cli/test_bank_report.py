@@ -106,3 +106,22 @@ def test_a_bank_alone_lists_its_esr_losses_and_its_rows_add_up() -> None:
     row = re.search(r"bank ESR losses\s+([0-9.]+)", text)
     assert row is not None and float(row.group(1)) == pytest.approx(bank["loss_wh"], rel=1e-3)
     assert "pack internal losses" not in text and "at the bank terminals" in text
+
+
+def test_the_battery_panel_names_its_power_and_its_current() -> None:
+    # a trial: the pack's power and current lay on top of each other with no legend
+    pytest.importorskip("matplotlib")
+    design = _design(ROOT / "specs" / "city-car.toml")
+    check, choice = design.cycle, design.motor
+    assert check is not None and choice is not None and choice.motor is not None
+    tr = check.result.traces
+    assert tr is not None
+    fig = plot_cycle(check, choice.motor)
+    (ax,) = [a for a in fig.axes if a.get_title() == "Battery power and current"]
+    twins = [a for a in fig.axes if a is not ax and a.bbox.bounds == ax.bbox.bounds]
+    legends = [a.get_legend() for a in (ax, *twins) if a.get_legend() is not None]
+    assert len(legends) == 1
+    names = [text.get_text() for text in legends[0].get_texts()]
+    assert names == ["battery power", "pack current"]
+    lines = _drawn(fig, "Battery power and current")
+    assert _has(lines, tr.pack_current[0]) and _has(lines, tr.terminal_power[0] / 1000)
