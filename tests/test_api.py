@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 import evcalc
-from tests.conftest import ROOT
+from tests.conftest import ROOT, own_mini
 
 CITY = ROOT / "specs" / "city-car.toml"
 
@@ -135,20 +135,11 @@ def test_check_judges_the_rules_of_each_spec(tmp_path: Path) -> None:
     assert outcomes[1].error_line == 1
 
 
-def _own_mini(folder: Path) -> Path:
-    """A copy of the validation MINI (a spec that fixes its design) and its parts file."""
-    import shutil
-
-    for name in ("mini-cooper-se-2022.toml", "parts.toml"):
-        shutil.copy(ROOT / "validation" / name, folder / name)
-    return folder / "mini-cooper-se-2022.toml"
-
-
 def test_a_batch_reads_a_catalogue_file_again_once_it_has_changed(tmp_path: Path) -> None:
     # one process, two batches of one spec: between them the spec's catalogue file gives its
     # motor 10 % less efficiency. The second batch must use the edited figure (a batch's
     # parts are kept per process; keyed on the file's name alone, they were the old ones)
-    spec = _own_mini(tmp_path)
+    spec = own_mini(tmp_path)
     parts = tmp_path / "parts.toml"
     designs = {"vehicle.payload": [0.0, 100.0]}
     before = evcalc.check_batch(spec, designs)
@@ -170,7 +161,7 @@ def test_a_batch_reads_a_catalogue_file_again_once_it_has_changed(tmp_path: Path
 def test_a_batch_reads_a_cycle_file_again_once_it_has_changed(tmp_path: Path) -> None:
     # the same for the CSV cycle of a batch: HWFET at its own speeds, then at 0.8 of them, on
     # a spec that fixes its design (the city car's sizing would change with the cycle)
-    spec = _own_mini(tmp_path)
+    spec = own_mini(tmp_path)
     rows = (ROOT / "evcalc" / "cycles" / "data" / "hwfet.csv").read_text().splitlines()
     header, first = rows[0], rows[1]
     assert header.split(",")[:2] == ["time_s", "speed_m_per_s"], header

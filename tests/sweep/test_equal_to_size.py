@@ -38,6 +38,19 @@ def size_figures(spec: Path) -> dict[str, object]:
     }
 
 
+def fixed_as_swept(base: dict[str, object], row: dict[str, str]) -> dict[str, str]:
+    """A --fix-sized row's spec keys: the base's motor, cell, series count and pack (held in
+    the curb mass), the row's ratio and parallel count."""
+    return {
+        "powertrain.motor": f'"{base["motor"]}"',
+        "powertrain.gear_ratio": row["powertrain.gear_ratio"],
+        "battery.cell": f'"{base["cell"]}"',
+        "battery.series": str(base["series"]),
+        "battery.parallel": row["battery.parallel"],
+        "battery.curb_pack_mass": repr(base["pack_mass_kg"]),
+    }
+
+
 def check_row(row: dict[str, str], expected: dict[str, object]) -> None:
     assert (row["feasible"] == "true") == expected["feasible"], row["reasons"]
     for key in ("motor", "cell"):
@@ -319,14 +332,7 @@ def test_a_varied_ratio_outside_the_interval_is_analysed_as_built_as_size_does(
     )
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 4
     for row in rows:
-        values = {
-            "powertrain.motor": f'"{base["motor"]}"',
-            "powertrain.gear_ratio": row["powertrain.gear_ratio"],
-            "battery.cell": f'"{base["cell"]}"',
-            "battery.series": str(base["series"]),
-            "battery.parallel": row["battery.parallel"],
-            "battery.curb_pack_mass": repr(base["pack_mass_kg"]),
-        }
+        values = fixed_as_swept(base, row)
         name = f"r{row['design']}"
         check_row(row, size_figures(write_spec(tmp_path, name, values)))
     assert "as built" in rows[0]["reasons"] and rows[0]["range_km"]
@@ -350,15 +356,7 @@ def test_many_vehicle_masses_in_one_chunk_as_size_does(tmp_path: Path) -> None:
     )
     assert [r["evaluated_by"] for r in rows] == ["batch"] * 8
     for row in rows:
-        values = {
-            "vehicle.payload": row["vehicle.payload"],
-            "powertrain.motor": f'"{base["motor"]}"',
-            "powertrain.gear_ratio": row["powertrain.gear_ratio"],
-            "battery.cell": f'"{base["cell"]}"',
-            "battery.series": str(base["series"]),
-            "battery.parallel": row["battery.parallel"],
-            "battery.curb_pack_mass": repr(base["pack_mass_kg"]),
-        }
+        values = {"vehicle.payload": row["vehicle.payload"], **fixed_as_swept(base, row)}
         check_row(row, size_figures(write_spec(tmp_path, f"m{row['design']}", values)))
     masses = {(r["vehicle.payload"], r["battery.parallel"]): float(r["mass_kg"]) for r in rows}
     assert len(set(masses.values())) == 4

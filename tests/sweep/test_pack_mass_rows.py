@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from evcalc.catalogue.loader import load_catalogue
-from tests.conftest import ROOT
+from tests.conftest import own_mini
 from tests.sweep.helpers import invoke, read_rows
 
 MOPED = """\
@@ -267,11 +267,7 @@ def test_fix_sized_names_only_what_sizing_chose(tmp_path: Path) -> None:
     """A user trial swept a car whose spec fixes motor, ratio, cell and series with
     --fix-sized: the summary said 'fixed as the base spec sized them: ... gear_ratio = 7.412,
     battery.series = 96', which the spec had fixed itself. Only what sizing chose is named."""
-    import shutil
-
-    for name in ("mini-cooper-se-2022.toml", "parts.toml"):
-        shutil.copy(ROOT / "validation" / name, tmp_path / name)
-    spec = str(tmp_path / "mini-cooper-se-2022.toml")
+    spec = str(own_mini(tmp_path))
     args = ["sweep", spec, "--fix-sized", "--vary", "battery.parallel=1:2:1"]
     code, out, _ = invoke(*args, "-o", str(tmp_path / "rows.csv"))
     assert code in (0, 1)
