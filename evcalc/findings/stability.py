@@ -264,11 +264,15 @@ def _top_speed(f: Finding) -> str:
 def resting_words(f: Finding) -> str:
     """What a motor's shortfall rests on, where it is worth saying: its maximum speed through
     the ratio, and the figures of its entry that are estimates ("" for neither)."""
-    out = ", at its maximum speed" if f.facts.get("at_max_speed") else ""
+    at_max = ", at its maximum speed" if f.facts.get("at_max_speed") else ""
+    return at_max + estimate_words(f)
+
+
+def estimate_words(f: Finding) -> str:
+    """The figures of the motor's entry a shortfall rests on that are estimates ("" for
+    none)."""
     estimated = f.facts.get("estimated") or ()
-    if estimated:
-        out += f" (resting on the entry's estimated {', '.join(estimated)})"
-    return out
+    return f" (resting on the entry's estimated {', '.join(estimated)})" if estimated else ""
 
 
 @writes(
@@ -317,9 +321,7 @@ def _accel_time(f: Finding) -> str:
     said = f"the chosen motor {needs} the target speed{rollout} (allowed {allowed} s)"
     if f.facts.get("at_max_speed"):
         reach = figure(f.facts["max_speed_at"]) / KMH
-        said += f": its maximum speed through the ratio holds it to {reach:.4g} km/h"
-        estimated = f.facts.get("estimated") or ()
-        if estimated:
-            said += f" (resting on the entry's estimated {', '.join(estimated)})"
-        return said
+        return f"{said}: its maximum speed through the ratio holds it to {reach:.4g} km/h" + (
+            estimate_words(f)
+        )
     return said + resting_words(f)
